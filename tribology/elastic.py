@@ -138,6 +138,7 @@ __all__ = [
 ]
 
 MODELS = ("in-plane", "full")
+TWIST_COUPLINGS = ("one-way", "two-way")
 
 
 @dataclass(frozen=True)
@@ -189,6 +190,13 @@ class ElasticOptions:
                                 doc="fixed-point iterations per (sub)step before halving")
     max_substep_level: int = param(12, unit="-", ge=0, le=30,
                                    doc="a step may be halved this many times")
+    twist_coupling: str = param(
+        "one-way", choices=TWIST_COUPLINGS,
+        doc="full model: 'one-way' = the paper's Phi_F = 0 (twist turns the face, no "
+            "torque acts); 'two-way' = the liner friction, face-pressure and land moments "
+            "act on the twist through twisted land films (needs a basis with twist "
+            "inertia)",
+        source="paper: Phi_F = 0; two-way: docs/elastic_model.md s.8")
 
     def __post_init__(self) -> None:
         validate(self)

@@ -40,8 +40,15 @@ from tribology.liner_film import (
     StationMotion,
     pressure_pattern,
 )
+from tribology.liner_torque import liner_torque
 from tribology.modal_dynamics import StepOperator, coupled_step, step_operator
-from tribology.ring_groove import STALL_ACCEPT, GrooveLoads, GrooveModes, StepRejected
+from tribology.ring_groove import (
+    STALL_ACCEPT,
+    GrooveLoads,
+    GrooveModes,
+    LinerTorque,
+    StepRejected,
+)
 from tribology.runin import CrankPoint, Recorder, edge_pressures
 from tribology.stations import (
     ModalBlock,
@@ -118,6 +125,9 @@ class ElasticStepper:
             pattern=pressure_pattern(self.phi_rad, basis.alpha_rad, elastic.pressure_pattern),
             bore_offset_m=self.bore_offset_m, twist=full and elastic.twist_profile,
             axial_sliding=full and elastic.axial_sliding, with_friction=full)
+        self.two_way = full and elastic.twist_coupling == "two-way"
+        if self.two_way:
+            _check_two_way(basis, ring, groove)
         self.ip_block, self.oop_block = self._blocks(basis)
         self.n_modes_total = self.ip_block.n + self.oop_block.n
         self.h_lo0 = groove.start_lower_gap_m
@@ -153,7 +163,11 @@ class ElasticStepper:
                                                              ring.poisson_ratio),
             crankcase_pressure_pa=self.p_cc, radial_thickness_m=ring.radial_thickness_m,
             mass_per_length_kg_m=basis.mass_per_length_kg_m, film_tol=self.elastic.film_tol,
-            max_iterations=self.elastic.max_iterations)
+            max_iterations=self.elastic.max_iterations, twist=self.two_way)
+
+    def liner_torque(self, film: FilmState) -> LinerTorque | None:
+        """The liner's torque line load (two-way twist), else None."""
+        return liner_torque(self.film, film) if self.two_way else None
 
     # --------------------------------------------------------------------- inputs
     def inputs(self, th: float) -> CrankInputs:
@@ -237,7 +251,8 @@ class ElasticStepper:
         if self.oop_block.n:
             loads = self.groove_modes.forces(inp.cylinder_pressure_pa,
                                              inp.piston_acceleration_m_s2, z_oop, z_oop,
-                                             film.friction.total_n_m)
+                                             film.friction.total_n_m,
+                                             self.liner_torque(film))
             q_oop, lin_oop = loads.modal_external, loads.lin
         return ModalState(th, film.h_m_m, film.balance.reynolds.pressure_pa, z_ip,
                           z_ip.copy(), q_ip, z_oop, z_oop.copy(), q_oop, None, lin_oop, film,
@@ -344,6 +359,26 @@ class ElasticStepper:
         return per_err
 
 
+def _check_two_way(basis: ModalBasis, ring: Any, groove: Groove) -> None:
+    """Inputs the two-way twist needs: twist inertia in the basis, a land on the flank.
+
+    A basis without twist inertia cannot carry a torque's direct twist (it converges to
+    the twist minus ``K_bb^-1 Phi``, docs/twist_kernels.md s.2).
+    """
+    from analytic.errors import InputError
+
+    if not basis.rotary_inertia_kg_m > 0.0:
+        raise InputError("basis", basis.provenance.get("method", "basis"),
+                         "a basis with twist inertia for twist_coupling = 'two-way' "
+                         "(--twist-inertia; twist_inertia=True), since a basis without it "
+                         "misses the direct twist of a torque (docs/twist_kernels.md s.2)")
+    if groove.land_width_m > ring.radial_thickness_m:
+        raise InputError("groove.land_width_m", groove.land_width_m,
+                         f"<= ring.radial_thickness_m = {ring.radial_thickness_m:.6g} m "
+                         "for the two-way twist (the land covers the flank from the "
+                         "ring's back outward)")
+
+
 class _InPlaneIterate:
     """In-plane modes during one step's fixed point.
 
@@ -407,7 +442,7 @@ class _OutOfPlaneIterate:
         self.loads, self.x_acc, self.v_acc, self.x, self.v = stepper.groove_modes.solve(
             st.q_oop, st.x_oop, st.v_oop, self.dt, self.x, self.v, inp.cylinder_pressure_pa,
             inp.piston_acceleration_m_s2, film.friction.total_n_m, where,
-            velocity_tol_m_s=tol * u_ref)
+            velocity_tol_m_s=tol * u_ref, torque=stepper.liner_torque(film))
         dbeta = np.max(np.abs(self.x @ oop.beta - beta0)) * 0.5 * stepper.film.b
         duf = np.max(np.abs(self.v @ oop.u - 0.5 * stepper.film.d * (self.v @ oop.beta)
                             - uf0))

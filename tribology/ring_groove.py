@@ -28,6 +28,7 @@ from analytic.errors import ConvergenceError, InputError
 from analytic.modal_basis import ModalBasis
 from tribology.groove import Groove, land_reaction
 from tribology.modal_dynamics import coupled_step
+from tribology.section_loads import land_centre_m, land_edge_gaps, land_moments_n
 from tribology.stations import (
     ModalBlock,
     StationQuadrature,
@@ -76,6 +77,44 @@ class GrooveLoads:
     upper_reaction_n_m: np.ndarray   # R_up (away from the upper land)
     gas_n_m: float                   # -(p_cyl - p_cc) d
     inertia_n_m: float               # -m a_piston
+    twist: TwistLoads | None = None  # two-way twist only
+
+
+@dataclass(frozen=True)
+class LinerTorque:
+    """The liner film's torque line load at the stations (N m/m), linear in the twist.
+
+    The face moment about the iterate it was evaluated at is
+    ``m_face = face_n - k (beta - beta_ref) - c (beta' - beta'_ref)``
+    (:mod:`tribology.liner_torque`); the friction moment is held with the friction.
+    """
+
+    friction_n: np.ndarray           # -(d/2) f_t, eq. (S12)
+    face_n: np.ndarray               # -integral p x dx, eq. (S11)
+    beta_ref_rad: np.ndarray
+    rate_ref_rad_s: np.ndarray
+    stiffness_n: np.ndarray          # k = -dm_face/dbeta (N m/m/rad)
+    damping_n_s: np.ndarray          # c = -dm_face/dbeta' (N m s/m/rad)
+
+    def face(self, beta_rad: np.ndarray, rate_rad_s: np.ndarray) -> np.ndarray:
+        """The linearised face moment at the twist ``beta_rad`` and rate (N m/m)."""
+        return (self.face_n - self.stiffness_n * (beta_rad - self.beta_ref_rad)
+                - self.damping_n_s * (rate_rad_s - self.rate_ref_rad_s))
+
+
+@dataclass(frozen=True)
+class TwistLoads:
+    """Torque line loads at the stations (N m/m, right-handed about the tangent) and
+    the land gaps at the edges of the twisted flanks (m)."""
+
+    torque_n: np.ndarray             # total
+    friction_n: np.ndarray           # liner friction, eq. (S12)
+    face_n: np.ndarray               # liner film pressure on the face, eq. (S11)
+    lands_n: np.ndarray              # both land reactions, eq. (S13)
+    lower_inner_gap_m: np.ndarray
+    lower_outer_gap_m: np.ndarray
+    upper_inner_gap_m: np.ndarray
+    upper_outer_gap_m: np.ndarray
 
 
 class GrooveModes:
@@ -88,8 +127,10 @@ class GrooveModes:
     def __init__(self, block: ModalBlock, groove: Groove, *, roughness: Any,
                  viscosity_pa_s: float, composite_modulus_pa: float,
                  crankcase_pressure_pa: float, radial_thickness_m: float,
-                 mass_per_length_kg_m: float, film_tol: float, max_iterations: int) -> None:
+                 mass_per_length_kg_m: float, film_tol: float, max_iterations: int,
+                 twist: bool = False) -> None:
         self.blk, self.groove, self.roughness = block, groove, roughness
+        self.twist = twist              # two-way twist: twisted lands, torque line loads
         self.eta, self.e_groove, self.p_cc = viscosity_pa_s, composite_modulus_pa, \
             crankcase_pressure_pa
         self.d, self.m = radial_thickness_m, mass_per_length_kg_m
@@ -116,13 +157,23 @@ class GrooveModes:
         kl = np.zeros_like(k) if np.all(k == k[0]) else k - mean
         return -(mean * blk.g_u + (blk.pu * kl) @ blk.u.T)
 
+    def matrix2(self, k: np.ndarray) -> np.ndarray:
+        """``-dQ/dxi`` for station Jacobians ``k[j] = d(f_A, m)/d(u, beta)`` (n, 2, 2)."""
+        blk = self.blk
+        cross = ((blk.pu * k[:, 0, 1]) @ blk.beta.T + (blk.pb * k[:, 1, 0]) @ blk.u.T
+                 + (blk.pb * k[:, 1, 1]) @ blk.beta.T)
+        return self.matrix(k[:, 0, 0]) - cross
+
     def forces(self, p_cyl: float, a_p: float, x: np.ndarray, v: np.ndarray,
-               f_ext: np.ndarray) -> GrooveLoads:
+               f_ext: np.ndarray, torque: LinerTorque | None = None) -> GrooveLoads:
         """Axial line load at the stations (eq. 46) and its groove linearisation.
 
         ``p_cyl``: cylinder pressure (Pa); ``a_p``: piston acceleration (m/s^2);
-        ``f_ext``: other axial loads per unit length (the liner friction), N/m.
+        ``f_ext``: other axial loads per unit length (the liner friction), N/m;
+        ``torque``: the liner's torque line load (two-way twist; None: no liner torque).
         """
+        if self.twist:
+            return self._twist_forces(p_cyl, a_p, x, v, f_ext, torque)
         g = self.groove
         h_lo = self.lower_gap(x)
         ud = v @ self.blk.u
@@ -146,9 +197,82 @@ class GrooveModes:
             lower_reaction_n_m=lo.total_n_m, upper_reaction_n_m=up.total_n_m,
             gas_n_m=f_gas, inertia_n_m=f_in)
 
+    def _twist_forces(self, p_cyl: float, a_p: float, x: np.ndarray, v: np.ndarray,
+                      f_ext: np.ndarray, torque: LinerTorque | None) -> GrooveLoads:
+        """:meth:`forces` of the two-way twist: twisted land films, torque line loads.
+
+        Station loads ``(f_A, m)`` (eqs. 46, S10-S13) and their exact Jacobians in the
+        station's ``(u, beta)``: with the land-edge gaps ``g = G (u, beta)`` and the land's
+        ``(R, M) -> (f_A, m)`` map ``T`` (:mod:`tribology.section_loads`), both lands give
+        ``T (S_lo + S_up) G`` (the upper land's signs cancel in pairs).
+        """
+        from tribology.land_film import twisted_land_reaction
+
+        g, blk = self.groove, self.blk
+        big_l = g.land_width_m
+        u, ud = x @ blk.u, v @ blk.u
+        b, bd = x @ blk.beta, v @ blk.beta
+        h_c = self.h_lo0 + u
+        lo_in, lo_out, up_in, up_out = land_edge_gaps(h_c, b, self.d, big_l,
+                                                      g.axial_clearance_m)
+        r_in, r_out, _, _ = land_edge_gaps(ud, bd, self.d, big_l, 0.0)
+        kw = dict(viscosity_pa_s=self.eta, roughness=self.roughness,
+                  composite_modulus_pa=self.e_groove)
+        lo = twisted_land_reaction(g, lo_in, lo_out, r_in, r_out,
+                                   ambient_pressure_pa=self.p_cc, **kw)
+        up = twisted_land_reaction(g, up_in, up_out, -r_in, -r_out,
+                                   ambient_pressure_pa=p_cyl, **kw)
+        rc = land_centre_m(self.d, big_l)
+        rho_in = -0.5 * self.d
+        t_map = np.array([[1.0, 0.0], [-rc, -1.0]])
+        g_map = np.array([[1.0, -rho_in], [1.0, -(rho_in + big_l)]])
+        k_st = t_map @ (lo.stiffness + up.stiffness) @ g_map
+        c_st = t_map @ (lo.damping + up.damping) @ g_map
+        n = h_c.size
+        m_fric, m_face = np.zeros(n), np.zeros(n)
+        if torque is not None:
+            m_fric, m_face = torque.friction_n, torque.face(b, bd)
+            k_st[:, 1, 1] -= torque.stiffness_n
+            c_st[:, 1, 1] -= torque.damping_n_s
+        m_lands = land_moments_n(lo.total_n_m, lo.moment_n, up.total_n_m, up.moment_n, rc)
+        f_gas = -(p_cyl - self.p_cc) * self.d
+        f_in = -self.m * a_p
+        f_out = f_gas + f_ext + f_in
+        f_film = lo.total_n_m - up.total_n_m
+        q_ext = self.project(np.broadcast_to(f_out, h_c.shape)) + blk.pb @ m_fric
+        q_film = self.project(f_film) + blk.pb @ (m_lands + m_face)
+        tw = TwistLoads(m_fric + m_face + m_lands, m_fric, m_face, m_lands, lo_in, lo_out,
+                        up_in, up_out)
+        return GrooveLoads(
+            axial_n_m=f_out + f_film, modal=q_ext + q_film, modal_external=q_ext,
+            modal_film=q_film, lin=(self.matrix2(k_st), self.matrix2(c_st)),
+            lower_gap_m=h_c, upper_gap_m=g.axial_clearance_m - h_c, axial_velocity_m_s=ud,
+            lower_reaction_n_m=lo.total_n_m, upper_reaction_n_m=up.total_n_m,
+            gas_n_m=f_gas, inertia_n_m=f_in, twist=tw)
+
+    def _gap_changes(self, ax: GrooveLoads, dxi: np.ndarray
+                     ) -> tuple[tuple[tuple[np.ndarray, np.ndarray], ...], np.ndarray]:
+        """The land gaps of ``ax`` with their changes under ``dxi``, and the axial change.
+
+        Two-way twist: the four flank-edge gaps (a twist closes one corner); else the
+        lower and upper gap of the parallel flanks.
+        """
+        du_j = dxi @ self.blk.u
+        if ax.twist is None:
+            return ((ax.lower_gap_m, du_j), (ax.upper_gap_m, -du_j)), du_j
+        tw = ax.twist
+        db_j = dxi @ self.blk.beta
+        rho_in = -0.5 * self.d
+        d_in = du_j - db_j * rho_in
+        d_out = du_j - db_j * (rho_in + self.groove.land_width_m)
+        return ((tw.lower_inner_gap_m, d_in), (tw.lower_outer_gap_m, d_out),
+                (tw.upper_inner_gap_m, -d_in), (tw.upper_outer_gap_m, -d_out)), \
+            np.maximum(np.abs(d_in), np.abs(d_out))
+
     def solve(self, q0: np.ndarray, x0: np.ndarray, v0: np.ndarray, dt: float,
               x: np.ndarray, v: np.ndarray, p_cyl: float, a_p: float, f_ext: np.ndarray,
-              where: dict[str, Any], velocity_tol_m_s: float = math.inf
+              where: dict[str, Any], velocity_tol_m_s: float = math.inf,
+              torque: LinerTorque | None = None
               ) -> tuple[GrooveLoads, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Implicit step of the out-of-plane modes against the groove films.
 
@@ -172,7 +296,7 @@ class GrooveModes:
         du = math.inf
         history: list[float] = []
         for it in range(4 * self.max_iterations):
-            ax = self.forces(p_cyl, a_p, x, v, f_ext)
+            ax = self.forces(p_cyl, a_p, x, v, f_ext, torque)
             kg, cg = ax.lin
             if not (np.all(np.isfinite(ax.modal)) and np.all(np.isfinite(kg))
                     and np.all(np.isfinite(cg))):
@@ -182,10 +306,9 @@ class GrooveModes:
                                   c0 + cg)
             # a landing inside this step cannot be resolved by iterating: reject early
             self.check_landing(x0, xn, where)
-            h_lo, h_up = ax.lower_gap_m, ax.upper_gap_m
-            scale = max(float(min(np.min(np.abs(h_lo)), np.min(np.abs(h_up)))), self.sigma)
             dxi = xn - x
-            du_j = dxi @ blk.u
+            gaps, du_j = self._gap_changes(ax, dxi)
+            scale = max(min(float(np.min(np.abs(h))) for h, _ in gaps), self.sigma)
             du = float(np.max(np.abs(du_j)))
             dv_j = (vn - v) @ blk.u - 0.5 * self.d_face * ((vn - v) @ blk.beta)
             dud = float(np.max(np.abs(dv_j)))
@@ -202,7 +325,7 @@ class GrooveModes:
                 if err <= STALL_ACCEPT:
                     return ax, x, v, xn, vn
                 break
-            lam = _closing_limit(((h_lo, du_j), (h_up, -du_j)))
+            lam = _closing_limit(gaps)
             x, v = x + lam * dxi, v + lam * (vn - v)
         raise StepRejected("fixed point on the groove films did not converge",
                            {**where, "change_m": float(du)})

@@ -151,6 +151,7 @@ class ModalBlock:
     g_u: np.ndarray | None = None   # (n, n) integral U_m U_n R dphi (basis quadrature)
     i_u: np.ndarray | None = None   # (n,) modal force of a unit uniform axial load
     labels: tuple[str, ...] = ()
+    pb: np.ndarray | None = None    # (n, N) station torque line load (N m/m) -> modal force
 
     @property
     def n(self) -> int:
@@ -260,7 +261,8 @@ def axial_block(basis: ModalBasis, sampled: ModalBasis, idx: np.ndarray,
     u_s = np.vstack([coef[:, :-1] @ sampled.u_m[rig] + np.outer(coef[:, -1], np.full(n_st, ut)),
                      sampled.u_m[ela]])
     b_s = np.vstack([coef[:, :-1] @ sampled.beta_rad[rig], sampled.beta_rad[ela]])
-    u_g[0], u_s[0], b_s[0] = ut, ut, 0.0
+    b_g = np.vstack([coef[:, :-1] @ bg_r, quad.values(b.beta_rad[ela])])
+    u_g[0], u_s[0], b_s[0], b_g[0] = ut, ut, 0.0, 0.0
     om = np.concatenate((np.zeros(coef.shape[0]), sampled.omega_rad_s[ela]))
     zeta_n = np.concatenate((np.zeros(coef.shape[0]), np.full(ela.size, zeta)))
     n = u_g.shape[0]
@@ -270,9 +272,10 @@ def axial_block(basis: ModalBasis, sampled: ModalBasis, idx: np.ndarray,
     i_u = np.zeros(n)
     i_u[0] = math.sqrt(length / m)
     pu = (u_g * wg) @ quad.hat
+    pb = (b_g * wg) @ quad.hat       # work-conjugate of a torque line load: the twist
     labels = ["out-of-plane rigid: axial translation"]
     labels += ["out-of-plane rigid: tilt (orthogonalised)"] * (coef.shape[0] - 1)
     labels += [f"out-of-plane elastic {b.frequencies_hz[i]:.6g} Hz" for i in ela]
     index = np.concatenate((np.full(coef.shape[0], -1), ela)).astype(int)
     return ModalBlock(index, om, zeta_n, np.zeros((n, n_st)), u_s, b_s,
-                      np.zeros((n, n_st)), pu, g_u, i_u, tuple(labels))
+                      np.zeros((n, n_st)), pu, g_u, i_u, tuple(labels), pb)
