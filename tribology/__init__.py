@@ -13,13 +13,16 @@ The flat public namespace (names load on first use, so ``import tribology`` load
   load balance), :func:`solve_reynolds_sor` (the paper's SOR, a baseline), the fluids,
   :func:`cylinder_pressure`, :func:`line_friction`, :func:`asperity_pressure_pa`,
   :func:`land_reaction`, :func:`tilted_pad_squeeze` (a twisted flank's land film),
+  :func:`twisted_land_reaction` (a twisted land: linear gap and rate, cavitated, with
+  asperity contact and exact Jacobians),
   :func:`bore_distortion`, :func:`ring_in_groove`,
   :func:`static_deflection`; closed-form references :func:`parabolic_film`,
   :func:`parallel_squeeze_load`.
 
 One module per job: ``kinematics``, ``gas``, ``rheology``, ``fluids``, ``contact``,
 ``profile``, ``reynolds`` (with the private ``_reynolds_fd``/``_reynolds_setup``),
-``balance``, ``sor``, ``friction``, ``groove``, ``tilted_pad``, ``modal_dynamics``, ``bore``,
+``balance``, ``sor``, ``friction``, ``groove``, ``tilted_pad``, ``land_film`` (with the private
+``_land_cavity``), ``modal_dynamics``, ``bore``,
 ``stations``,
 ``ring_groove``, ``liner_film``, ``runin`` (the run-in / periodicity driver both cycles
 share), ``cycle``, ``elastic`` (+ ``elastic_step``, ``elastic_record``), ``results``,
@@ -52,6 +55,9 @@ _NAMES = {
     "ring_in_groove": "tribology.ring_groove", "static_deflection": "tribology.stations",
     "parabolic_film": "tribology.reference", "parallel_squeeze_load": "tribology.reference",
     "tilted_pad_squeeze": "tribology.tilted_pad", "TiltedPadSqueeze": "tribology.tilted_pad",
+    "twisted_land_reaction": "tribology.land_film",
+    "TwistedLandReaction": "tribology.land_film",
+    "twisted_squeeze": "tribology.land_film", "TwistedSqueeze": "tribology.land_film",
 }
 
 __all__ = sorted(_NAMES)

@@ -379,3 +379,61 @@ def asperity_area_fraction(rough: Roughness, film_m: ArrayLike) -> NDArray[np.fl
     """
     lam = np.asarray(film_m, dtype=float) / rough.sigma_m
     return math.pi**2 * rough.zeta_kappa_sigma**2 * gt_f2(lam, rough.f2_method)
+
+
+# --- higher orders for integrals of F_5/2 over a linear film (tribology.land_film) ----------
+#: Above this the orders 7/2 and 9/2 use Gauss-Laguerre (the recurrence loses ~lam^10).
+_LAGUERRE_MIN_LAMBDA_HIGH = 2.0
+
+
+def _half_order_bessel_high(lam: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
+    """``(F_7/2, F_9/2)`` for ``lam > 0`` by the Bessel-K route, two more recurrence steps.
+
+    ``D_{-9/2} = (2/7)(D_{-5/2} - lam D_{-7/2})``, ``D_{-11/2} = (2/9)(D_{-7/2} - lam D_{-9/2})``
+    (``D_{nu-1} = (lam D_nu - D_{nu+1}) / nu``, as the module docstring).
+    """
+    x = 0.25 * lam * lam
+    k14 = special.kve(0.25, x)
+    k34 = special.kve(0.75, x)
+    scale = np.exp(-0.5 * lam * lam)
+    e_m12 = np.sqrt(lam / (2.0 * math.pi)) * k14 * scale
+    e_p12 = lam**1.5 * (k14 + k34) / (2.0 * _SQRT2PI) * scale
+    e_m32 = 2.0 * (e_p12 - lam * e_m12)
+    e_m52 = (2.0 / 3.0) * (e_m12 - lam * e_m32)
+    e_m72 = 0.4 * (e_m32 - lam * e_m52)
+    e_m92 = (2.0 / 7.0) * (e_m52 - lam * e_m72)
+    e_m112 = (2.0 / 9.0) * (e_m72 - lam * e_m92)
+    return (special.gamma(4.5) / _SQRT2PI * e_m92,
+            special.gamma(5.5) / _SQRT2PI * e_m112)
+
+
+def _half_order_high(n: float, lam: NDArray[np.float64]) -> NDArray[np.float64]:
+    out = np.empty_like(lam)
+    small = lam <= _BESSEL_MIN_LAMBDA
+    large = lam > _LAGUERRE_MIN_LAMBDA_HIGH
+    mid = ~(small | large)
+    out[small] = _half_order_pbdv(n, lam[small])
+    out[mid] = _half_order_bessel_high(lam[mid])[0 if n == 3.5 else 1]
+    out[large] = _large_lambda(n, lam[large])
+    return out
+
+
+def f72_closed_form(lam: ArrayLike) -> NDArray[np.float64]:
+    """``F_7/2(lam)`` exact: ``dF_7/2/dlam = -(7/2) F_5/2``, so ``int F_5/2 = -F_7/2 / (7/2)``.
+
+    Routes as :func:`f52_closed_form` but with Gauss-Laguerre from ``lam > 2`` (two more
+    recurrence steps). Returns an array of at least one dimension.
+    """
+    lam = np.atleast_1d(np.asarray(lam, dtype=float))
+    return _half_order_high(3.5, lam.ravel()).reshape(lam.shape)
+
+
+def f92_closed_form(lam: ArrayLike) -> NDArray[np.float64]:
+    """``F_9/2(lam)`` exact (``dF_9/2/dlam = -(9/2) F_7/2``); routes as :func:`f72_closed_form`."""
+    lam = np.atleast_1d(np.asarray(lam, dtype=float))
+    return _half_order_high(4.5, lam.ravel()).reshape(lam.shape)
+
+
+def f52_polynomial_root() -> float:
+    """``lambda`` from which the clamped eq. (40) is zero (its root 2.2239, at most 4)."""
+    return min(_poly_root(F52_POLYNOMIAL), 4.0)

@@ -37,6 +37,7 @@ cavitated opening film is not part of this module.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -188,3 +189,64 @@ def _gap_moments(y: NDArray[np.float64], h1: float, h2: float, length: float
     """
     h = h1 + (h2 - h1) * y / length
     return y * (h1 + h) / (2.0 * h1 * h1 * h * h), y * y / (2.0 * h1 * h * h)
+
+
+# --- central moments of a linear gap (the twisted land film, tribology.land_film) -------
+#: ``|e|`` below which :func:`gap_moments` sums the series (T11), closed forms (T12) above.
+MOMENT_SERIES_THRESHOLD = 0.6
+#: Terms of each series (T11): ``k^3 0.6^k < 1e-17`` for the last term kept.
+MOMENT_SERIES_TERMS = 110
+
+
+def _binomial(n: int, k: int) -> float:
+    return float(math.comb(n, k))
+
+
+def _moment_series(e: NDArray[np.float64], power: int, n: int) -> NDArray[np.float64]:
+    """``K_n^(p)(e) = sum_k C(k+p-1, p-1) (-e)^k 2/(n+k+1)``, ``n + k`` even (T11)."""
+    par = n % 2
+    m = np.arange(MOMENT_SERIES_TERMS)
+    k = 2 * m + par
+    coef = np.array([_binomial(int(kk) + power - 1, power - 1) for kk in k])
+    coef = coef * 2.0 / (n + k + 1.0) * (-1.0) ** par
+    return _horner(coef, e * e) * (e if par else 1.0)
+
+
+def _moment_closed(e: NDArray[np.float64], power: int, n: int) -> NDArray[np.float64]:
+    """``K_n^(p) = e^-(n+1) sum_j C(n,j) (-1)^(n-j) int_{1-e}^{1+e} u^(j-p) du`` (T12)."""
+    lo, hi = 1.0 - e, 1.0 + e
+    acc = np.zeros_like(e)
+    for j in range(n + 1):
+        q = j - power + 1
+        part = (np.log(hi / lo) if q == 0 else (hi**q - lo**q) / q)
+        acc = acc + _binomial(n, j) * (-1.0) ** (n - j) * part
+    return acc / e ** (n + 1)
+
+
+def gap_moments(e: ArrayLike, power: int, orders: int) -> NDArray[np.float64]:
+    """Central moments ``K_n^(p)(e) = int_-1^1 s^n (1 + e s)^-p ds``, ``n = 0..orders-1``.
+
+    The weight of a linear gap ``h = h_m (1 + e s)`` about the pad centre
+    (docs/twist_kernels.md s.4, T11-T12): ``p = 3`` for the film's moments, ``p = 4`` for
+    their ``e``-derivatives (``dK_n^(3)/de = -3 K_(n+1)^(4)``).
+
+    Parameters
+    ----------
+    e : array_like
+        Wedge ratio ``(h2 - h1)/(h1 + h2)``, ``|e| < 1``.
+    power : int
+        ``p >= 1``.
+    orders : int
+        Number of moments.
+
+    Returns
+    -------
+    ndarray, shape ``(orders,) + e.shape``
+        The series (T11) for ``|e| <`` :data:`MOMENT_SERIES_THRESHOLD`, the closed forms
+        (T12) above (no cancellation near ``e = 0``).
+    """
+    e = np.asarray(e, dtype=float)
+    small = np.abs(e) < MOMENT_SERIES_THRESHOLD
+    el = np.where(small, MOMENT_SERIES_THRESHOLD, e)
+    return np.stack([np.where(small, _moment_series(e, power, n), _moment_closed(el, power, n))
+                     for n in range(orders)])

@@ -1,0 +1,256 @@
+"""Twisted groove-land film (tribology.land_film), docs/twist_kernels.md s.4.
+
+Independent references: 80-digit decimal closed forms of the gap moments, the project's
+finite-difference Reynolds solver with a per-node dh/dt (order 2 and its Richardson limit),
+the parallel land_reaction of tribology.groove, the pure-approach tilted pad, adaptive
+quadrature of the Greenwood-Tripp pressure, and central finite differences.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from decimal import Decimal, getcontext
+
+import numpy as np
+import pytest
+from scipy.integrate import quad, trapezoid
+
+from analytic.errors import InputError
+from tribology.contact import (
+    asperity_pressure_coefficient_pa,
+    f52_closed_form,
+    f72_closed_form,
+    f92_closed_form,
+)
+from tribology.groove import Groove, land_reaction
+from tribology.land_film import (
+    ASPERITY_CLOSED_FORM_MIN_SPAN,
+    asperity_land,
+    twisted_land_reaction,
+    twisted_squeeze,
+)
+from tribology.params import Roughness
+from tribology.reynolds import ConstantFluid, solve_reynolds
+from tribology.tilted_pad import MOMENT_SERIES_THRESHOLD, gap_moments, tilted_pad_squeeze
+
+ETA, L, P_AMB = 0.01, 3.0e-3, 1.0e5
+ROUGH = Roughness()
+E_PRIME = Groove().composite_modulus_pa(200e9, 0.3)
+KW = dict(viscosity_pa_s=ETA, ambient_pressure_pa=P_AMB, roughness=ROUGH,
+          composite_modulus_pa=E_PRIME)
+
+
+def _decimal_moment(e: float, power: int, n: int) -> float:
+    getcontext().prec = 80
+    d = Decimal(e)
+    lo, hi = 1 - d, 1 + d
+    acc = Decimal(0)
+    for j in range(n + 1):
+        q = j - power + 1
+        part = (hi / lo).ln() if q == 0 else (hi**q - lo**q) / q
+        acc += math.comb(n, j) * (-1) ** (n - j) * part
+    return float(acc / d ** (n + 1))
+
+
+def test_gap_moments_match_high_precision_across_the_switch():
+    e = np.geomspace(1e-7, 0.9999, 40)
+    e = np.concatenate([e, -e, MOMENT_SERIES_THRESHOLD * (1.0 + np.array([-1e-15, 1e-15]))])
+    for power, orders, tol in ((3, 5, 2e-14), (4, 6, 3e-14)):
+        k = gap_moments(e, power, orders)
+        ref = np.array([[_decimal_moment(float(x), power, n) for x in e]
+                        for n in range(orders)])
+        assert np.max(np.abs(k / ref - 1.0)) < tol
+    k0 = gap_moments(0.0, 3, 5)
+    assert np.array_equal(k0.ravel(), [2.0, 0.0, 2.0 / 3.0, 0.0, 0.4])
+
+
+def _gt_reference(n: float, lam: float) -> float:
+    """``F_n`` by adaptive quadrature of its defining integral, split at the peak."""
+    def f(t):
+        return t**n * math.exp(-0.5 * (lam + t) ** 2) / math.sqrt(2.0 * math.pi)
+
+    c = max(0.0, -lam)
+    pts = sorted({0.0, *[x for x in (c - 6, c - 2, c, c + 2, c + 6) if x > 0], c + 40})
+    return sum(quad(f, a, b, epsabs=0.0, epsrel=1e-13, limit=200)[0]
+               for a, b in itertools.pairwise(pts))
+
+
+def test_f72_f92_closed_forms_and_their_derivative_identities():
+    lam = np.concatenate([np.linspace(-8.0, 12.0, 81), [0.25, 0.2500001, 2.0, 2.0000001]])
+    for n, fn in ((3.5, f72_closed_form), (4.5, f92_closed_form)):
+        ref = np.array([_gt_reference(n, x) for x in lam])
+        assert np.max(np.abs(fn(lam) / ref - 1.0)) < 2e-10
+    # d F_n / d lam = -n F_(n-1), by a central difference of the closed forms
+    x, d = np.linspace(-3.0, 6.0, 19), 1e-5
+    for n, fn, lower in ((3.5, f72_closed_form, f52_closed_form),
+                         (4.5, f92_closed_form, f72_closed_form)):
+        fd = (fn(x + d) - fn(x - d)) / (2 * d)
+        # (step-limited: truncation ~d^2, rounding ~1e-16/d)
+        assert np.max(np.abs(fd / (-n * lower(x)) - 1.0)) < 1e-7
+
+
+GAPS = np.array([-7e-6, -0.3e-6, 0.3e-6, 1e-6, 5e-6, 9.7e-6, 10.0e-6, 10.3e-6, 12e-6])
+
+
+@pytest.mark.parametrize("rate", [-2e-3, -1e-5, 0.0, 3e-3])
+@pytest.mark.parametrize("rough", [ROUGH, Roughness(f52_method="polynomial")])
+def test_parallel_limit_is_land_reaction(rate, rough):
+    g = Groove()
+    kw = {**KW, "roughness": rough}
+    v = np.full(GAPS.shape, rate)
+    ref = land_reaction(g, GAPS, v, **kw)
+    got = twisted_land_reaction(g, GAPS, GAPS, v, v, **kw)
+    for a, b in ((got.total_n_m, ref.total_n_m), (got.squeeze_n_m, ref.squeeze_n_m),
+                 (got.asperity_n_m, ref.asperity_n_m), (got.flooded, ref.flooded),
+                 (got.stiffness[:, 0].sum(axis=1), ref.d_gap_n_m2),
+                 (got.damping[:, 0].sum(axis=1), ref.d_rate_n_s_m2)):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=0.0)
+    assert np.all(got.moment_n == 0.0)
+    assert np.all(got.squeeze_moment_n == 0.0) and np.all(got.asperity_moment_n == 0.0)
+    # symmetry: the moment's sensitivities to the two edges cancel exactly
+    np.testing.assert_allclose(got.stiffness[:, 1, 0], -got.stiffness[:, 1, 1],
+                               rtol=1e-12, atol=1e-300)
+
+
+def test_pure_approach_is_the_tilted_pad():
+    h1, h2 = np.array([2e-6, 9e-6, 1e-6, 4e-6]), np.array([9e-6, 2e-6, 25e-6, 4.4e-6])
+    vel = 2e-3
+    s = twisted_squeeze(h1, h2, -vel, -vel, viscosity_pa_s=ETA, width_m=L)
+    t = tilted_pad_squeeze(h1, h2, vel, viscosity_pa_s=ETA, width_m=L)
+    np.testing.assert_allclose(s.load_n_m, t.load_n_m, rtol=1e-13)
+    np.testing.assert_allclose(s.moment_n, t.moment_n - 0.5 * L * t.load_n_m, rtol=1e-12)
+    # the centre of pressure moves toward the smaller gap
+    assert np.all(np.sign(s.moment_n) == -np.sign(h2 - h1))
+
+
+def _fd_reynolds(h1, h2, v1, v2, n, cavitation):
+    y = np.linspace(0.0, L, n)
+    sol = solve_reynolds(h1 + (h2 - h1) * y / L, v1 + (v2 - v1) * y / L, dx_m=y[1],
+                         sliding_speed_m_s=0.0, p_lower_pa=P_AMB, p_upper_pa=P_AMB,
+                         fluid=ConstantFluid(ETA), cavitation=cavitation)
+    p = sol.pressure_pa[0] - P_AMB
+    return trapezoid(p, y), trapezoid((y - 0.5 * L) * p, y)
+
+
+@pytest.mark.parametrize("case", [(2e-6, 7e-6, -1e-3, -3e-3), (3e-6, 8e-6, 1e-3, -2e-3)])
+def test_full_film_against_the_reynolds_solver_order_2(case):
+    s = twisted_squeeze(*case, viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=math.inf)
+    exact = np.array([s.load_n_m[0], s.moment_n[0]])
+    fd = np.array([_fd_reynolds(*case, n, "none") for n in (101, 201, 401)])
+    err = np.abs(fd / exact - 1.0)
+    order = np.log2(err[:-1] / err[1:])
+    assert np.all(np.abs(order - 2.0) < 0.02), order
+    richardson = (4.0 * fd[2] - fd[1]) / 3.0
+    assert np.all(np.abs(richardson / exact - 1.0) < 2e-7)
+
+
+def _fd_jacobian(fun, x, rel=1e-6):
+    """Central differences of ``fun(x) -> (2,)`` w.r.t. each of the 4 entries of ``x``."""
+    x = np.asarray(x, float)
+    cols = []
+    for i in range(4):
+        d = rel * max(abs(x[i]), 1e-9)
+        xp, xm = x.copy(), x.copy()
+        xp[i] += d
+        xm[i] -= d
+        cols.append((fun(xp) - fun(xm)) / (2 * d))
+    return np.array(cols).T      # (2 outputs, 4 inputs)
+
+
+# (gaps, rates; relative FD step): the last has its inner edge below the squeeze floor
+# (e = 0.9994 there, where the film's value carries ~1e-11 of rounding: a larger step)
+FULL_CASES = [((2e-6, 7e-6, -1e-3, -3e-3), 1e-6), ((0.6e-6, 9.6e-6, -2e-3, -1e-4), 1e-6),
+              ((4e-6, 4.0000001e-6, -1e-3, -1e-3), 1e-6), ((9.9e-6, 9.8e-6, -3e-3, -1e-3), 1e-6),
+              ((0.2e-6, 0.9e-6, -1e-4, -5e-4), 1e-6), ((-0.1e-6, 1.5e-6, -1e-3, -2e-3), 1e-4)]
+
+
+@pytest.mark.parametrize("case, rel", FULL_CASES)
+def test_jacobians_against_central_differences(case, rel):
+    g = Groove()
+
+    def fun(x):
+        r = twisted_land_reaction(g, x[0], x[1], x[2], x[3], **KW)
+        return np.array([r.total_n_m[0], r.moment_n[0]])
+
+    r = twisted_land_reaction(g, *case, **KW)
+    jac = np.concatenate([r.stiffness[0], r.damping[0]], axis=1)
+    fd = _fd_jacobian(fun, case, rel)
+    scale = np.abs(jac).max(axis=1, keepdims=True)
+    assert np.max(np.abs(jac - fd) / scale) < 1e-6
+
+
+def test_full_film_damping_is_reciprocal_and_dissipative():
+    rng = np.random.default_rng(3)
+    h1, h2 = rng.uniform(0.3e-6, 10e-6, 50), rng.uniform(0.3e-6, 10e-6, 50)
+    s = twisted_squeeze(h1, h2, -1e-3, -2e-3, viscosity_pa_s=ETA, width_m=L)
+    # (approach v_m, rotation rate omega = (v2 - v1)/L) are work-conjugate to (W, M):
+    # (v1, v2) = (v_m - omega L/2, v_m + omega L/2)
+    conv = np.array([[1.0, 1.0], [-0.5 * L, 0.5 * L]])       # rows: d(v1, v2)/d(v_m, omega)
+    dw_dom = s.d_rate[:, 0, :] @ conv[1]
+    dm_dvm = s.d_rate[:, 1, :] @ conv[0]
+    np.testing.assert_allclose(dw_dom, dm_dvm, rtol=1e-12)
+    c = np.stack([s.d_rate[:, 0, :] @ conv[0], dw_dom, dm_dvm,
+                  s.d_rate[:, 1, :] @ conv[1]], axis=1).reshape(-1, 2, 2)
+    assert np.all(np.linalg.eigvalsh(-c) > 0.0)              # power int p dh/dt < 0
+
+
+def _asperity_reference(rough, h1, h2):
+    k = asperity_pressure_coefficient_pa(rough, E_PRIME)
+
+    def p(y):
+        return k * float(f52_closed_form((h1 + (h2 - h1) * y / L) / rough.sigma_m)[0])
+
+    w = quad(p, 0.0, L, epsabs=0.0, epsrel=1e-12, limit=200)[0]
+    m = quad(lambda y: (y - 0.5 * L) * p(y), 0.0, L, epsabs=0.0, epsrel=1e-12, limit=200)[0]
+    return w, m
+
+
+@pytest.mark.parametrize("h1, h2", [(0.1e-6, 6e-6), (2e-6, -0.4e-6), (0.5e-6, 0.6e-6),
+                                    (-1e-6, 1e-6), (1e-6, 1.2e-6), (-3e-6, 3e-6)])
+def test_asperity_integral_against_quadrature(h1, h2):
+    w, m, _ = asperity_land(ROUGH, E_PRIME, np.array([h1]), np.array([h2]), L)
+    w_ref, m_ref = _asperity_reference(ROUGH, h1, h2)
+    assert w[0] == pytest.approx(w_ref, rel=1e-9)
+    assert m[0] == pytest.approx(m_ref, rel=1e-9, abs=1e-9 * abs(w_ref) * L)
+
+
+def test_asperity_polynomial_integral_is_exact():
+    rough = Roughness(f52_method="polynomial")
+    from tribology.contact import f52_polynomial
+
+    k = asperity_pressure_coefficient_pa(rough, E_PRIME)
+    for h1, h2 in ((0.1e-6, 3e-6), (2.5e-6, 0.2e-6), (0.3e-6, 0.5e-6)):
+        def p(y, h1=h1, h2=h2):
+            return k * float(f52_polynomial((h1 + (h2 - h1) * y / L) / rough.sigma_m))
+
+        w_ref = quad(p, 0.0, L, epsabs=0.0, epsrel=1e-12, limit=200)[0]
+        m_ref = quad(lambda y, p=p: (y - 0.5 * L) * p(y), 0.0, L, epsabs=0.0,
+                     epsrel=1e-12, limit=200)[0]
+        w, m, _ = asperity_land(rough, E_PRIME, np.array([h1]), np.array([h2]), L)
+        assert w[0] == pytest.approx(w_ref, rel=1e-11)
+        assert m[0] == pytest.approx(m_ref, rel=1e-10)
+
+
+def test_asperity_continuous_across_the_closed_form_switch():
+    s = ASPERITY_CLOSED_FORM_MIN_SPAN * ROUGH.sigma_m
+    h1 = np.full(2, 0.4e-6)
+    h2 = h1 + s * (1.0 + np.array([-1e-12, 1e-12]))
+    w, m, jac = asperity_land(ROUGH, E_PRIME, h1, h2, L)
+    assert abs(w[1] / w[0] - 1.0) < 1e-9 and abs(m[1] / m[0] - 1.0) < 1e-9
+    assert np.max(np.abs(jac[1] / jac[0] - 1.0)) < 1e-8
+
+
+def test_bad_input_names_the_field():
+    with pytest.raises(InputError, match="gap_inner_m"):
+        twisted_squeeze(-1e-6, 1e-6, 0.0, 0.0, viscosity_pa_s=ETA, width_m=L)
+    with pytest.raises(InputError, match="viscosity_pa_s"):
+        twisted_squeeze(1e-6, 1e-6, 0.0, 0.0, viscosity_pa_s=0.0, width_m=L)
+    with pytest.raises(InputError, match="rate_outer_m_s"):
+        twisted_squeeze(1e-6, 1e-6, 0.0, math.nan, viscosity_pa_s=ETA, width_m=L)
+    with pytest.raises(InputError, match="cavitation_dp_pa"):
+        twisted_squeeze(1e-6, 1e-6, 0.0, 0.0, viscosity_pa_s=ETA, width_m=L,
+                        cavitation_dp_pa=-1.0)
+    with pytest.raises(InputError, match="composite_modulus_pa"):
+        twisted_land_reaction(Groove(), 1e-6, 1e-6, 0.0, 0.0, viscosity_pa_s=ETA,
+                              ambient_pressure_pa=P_AMB, roughness=ROUGH)
