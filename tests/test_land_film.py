@@ -93,10 +93,11 @@ def test_f72_f92_closed_forms_and_their_derivative_identities():
 GAPS = np.array([-7e-6, -0.3e-6, 0.3e-6, 1e-6, 5e-6, 9.7e-6, 10.0e-6, 10.3e-6, 12e-6])
 
 
-@pytest.mark.parametrize("rate", [-2e-3, -1e-5, 0.0, 3e-3])
+@pytest.mark.parametrize("rate", [-2e-3, -1e-5, 0.0, 3e-3, 3e-2])
 @pytest.mark.parametrize("rough", [ROUGH, Roughness(f52_method="polynomial")])
-def test_parallel_limit_is_land_reaction(rate, rough):
-    g = Groove()
+@pytest.mark.parametrize("p_cav", [None, P_AMB - 3e4])
+def test_parallel_limit_is_land_reaction(rate, rough, p_cav):
+    g = Groove(cavitation_pressure_pa=p_cav)
     kw = {**KW, "roughness": rough}
     v = np.full(GAPS.shape, rate)
     ref = land_reaction(g, GAPS, v, **kw)
@@ -254,3 +255,166 @@ def test_bad_input_names_the_field():
     with pytest.raises(InputError, match="composite_modulus_pa"):
         twisted_land_reaction(Groove(), 1e-6, 1e-6, 0.0, 0.0, viscosity_pa_s=ETA,
                               ambient_pressure_pa=P_AMB, roughness=ROUGH)
+
+
+# --- cavitated branches (T19-T21) --------------------------------------------------------
+def _fd_cavitated(h1, h2, v1, v2, n, dp):
+    y = np.linspace(0.0, L, n)
+    sol = solve_reynolds(h1 + (h2 - h1) * y / L, v1 + (v2 - v1) * y / L, dx_m=y[1],
+                         sliding_speed_m_s=0.0, p_lower_pa=P_AMB, p_upper_pa=P_AMB,
+                         fluid=ConstantFluid(ETA), cavitation_pressure_pa=P_AMB - dp)
+    p = sol.pressure_pa[0] - P_AMB
+    return np.array([trapezoid(p, y), trapezoid((y - 0.5 * L) * p, y)])
+
+
+def _reference_cavitated(h1, h2, v1, v2, dp):
+    """Free boundaries by brentq on adaptive quadratures of (T19); W, M by quadrature."""
+    from scipy.optimize import brentq
+
+    def h(y):
+        return h1 + (h2 - h1) * y / L
+
+    def vv(y):
+        return v1 * y + 0.5 * (v2 - v1) * y * y / L        # V(y) = int_0^y v
+
+    def q(f, a, b):
+        # full_output: quad's round-off note (the integrands vanish at the free
+        # boundary) is not printed; the assertions below check the accuracy
+        return quad(f, a, b, epsabs=0.0, epsrel=1e-13, limit=200, full_output=1)[0]
+
+    def p_in(a):       # p(a) of the inner zone with p(0) = 0, p'(a) = 0
+        return 12 * ETA * q(lambda t: (vv(t) - vv(a)) / h(t) ** 3, 0.0, a)
+
+    def p_out(b):      # p(b) of the outer zone with p(L) = 0, p'(b) = 0
+        return -12 * ETA * q(lambda t: (vv(t) - vv(b)) / h(t) ** 3, b, L)
+
+    y0 = min(max(v1 * L / (v1 - v2), 0.0), L) if v1 != v2 else 0.0
+    lo, hi = (0.0 if v1 > 0 else y0), (L if v2 > 0 else y0)
+    a = 0.0 if (dp == 0 and v1 > 0) else brentq(lambda x: p_in(x) + dp, lo, hi, xtol=1e-16)
+    b = L if (dp == 0 and v2 > 0) else brentq(lambda x: p_out(x) + dp, lo, hi, xtol=1e-16)
+    mid = 0.5 * L
+    w = -a * dp - 12 * ETA * q(lambda y: y * (vv(y) - vv(a)) / h(y) ** 3, 0.0, a)
+    w += b * dp - 12 * ETA * q(lambda y: y * (vv(y) - vv(b)) / h(y) ** 3, b, L)
+    w += -dp * (b - a)
+    m = -0.5 * (a - mid) ** 2 * dp
+    m -= 6 * ETA * q(lambda y: (y - mid) ** 2 * (vv(y) - vv(a)) / h(y) ** 3, 0.0, a)
+    m += 0.5 * (b - mid) ** 2 * dp
+    m -= 6 * ETA * q(lambda y: (y - mid) ** 2 * (vv(y) - vv(b)) / h(y) ** 3, b, L)
+    m -= 0.5 * dp * ((b - mid) ** 2 - (a - mid) ** 2)
+    return a, b, w, m
+
+
+CAVITATED = [((2e-6, 7e-6, -1e-3, 3e-3), 0.0), ((3e-6, 8e-6, 1e-3, 2e-3), 3e4),
+             ((3e-6, 8e-6, -1e-3, 4e-3), 3e4), ((6e-6, 1e-6, 2e-3, -1e-3), 1e4)]
+
+
+@pytest.mark.parametrize("case, dp", CAVITATED)
+def test_cavitated_against_quadrature_of_the_free_boundary_problem(case, dp):
+    s = twisted_squeeze(*case, viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
+    a, b, w, m = _reference_cavitated(*case, dp)
+    assert s.branch[0] == 1
+    assert s.inner_boundary_m[0] == pytest.approx(a, rel=1e-10, abs=1e-13 * L)
+    assert s.outer_boundary_m[0] == pytest.approx(b, rel=1e-10, abs=1e-13 * L)
+    assert s.boundary_error_m[0] < 1e-14 * L
+    assert s.load_n_m[0] == pytest.approx(w, rel=1e-10)
+    assert s.moment_n[0] == pytest.approx(m, rel=1e-9, abs=1e-10 * abs(w) * L)
+
+
+@pytest.mark.parametrize("case, dp", CAVITATED[:3])
+def test_cavitated_against_the_reynolds_solver_order_2(case, dp):
+    s = twisted_squeeze(*case, viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
+    exact = np.array([s.load_n_m[0], s.moment_n[0]])
+    ns = np.array([201, 401, 801, 1601])
+    err = np.abs(np.array([_fd_cavitated(*case, n, dp) for n in ns]) / exact - 1.0)
+    # the free boundary sits anywhere in its cell: the error is O(dx^2) with a
+    # coefficient that wanders, so fit the order and bound the spread of err n^2
+    for col in err.T:
+        order = -np.polyfit(np.log(ns), np.log(col), 1)[0]
+        assert abs(order - 2.0) < 0.25, order
+        c = col * ns**2
+        assert c.max() / c.min() < 3.0
+
+
+def test_branches_agree_with_the_reynolds_solver_on_random_lands():
+    rng = np.random.default_rng(7)
+    branches = []
+    for _ in range(16):
+        h1, h2 = rng.uniform(0.5e-6, 10e-6, 2)
+        v1, v2 = rng.uniform(-3e-3, 3e-3, 2)
+        dp = float(rng.choice([0.0, 1e4, 5e4, 3e5]))
+        s = twisted_squeeze(h1, h2, v1, v2, viscosity_pa_s=ETA, width_m=L,
+                            cavitation_dp_pa=dp)
+        fd = _fd_cavitated(h1, h2, v1, v2, 801, dp)
+        scale = ETA * max(abs(v1), abs(v2)) * L**3 / min(h1, h2) ** 3
+        err = np.abs([fd[0] - s.load_n_m[0], (fd[1] - s.moment_n[0]) / L]) / scale
+        assert err.max() < 5e-6
+        branches.append(int(s.branch[0]))
+    assert 0 < sum(branches) < len(branches)      # both branches were exercised
+
+
+@pytest.mark.parametrize("case, dp", [*CAVITATED, ((5e-6, 5e-6, 2e-3, 2e-3), 2e4),
+                                      ((3e-6, 8e-6, 1e-3, -2e-3), 1e4)])
+def test_cavitated_jacobians_against_central_differences(case, dp):
+    def fun(x):
+        s = twisted_squeeze(*x, viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
+        return np.array([s.load_n_m[0], s.moment_n[0]])
+
+    s = twisted_squeeze(*case, viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
+    assert s.branch[0] == 1
+    jac = np.concatenate([s.d_gap[0], s.d_rate[0]], axis=1)
+    fd = _fd_jacobian(fun, case)
+    scale = np.abs(jac).max(axis=1, keepdims=True)
+    assert np.max(np.abs(jac - fd) / scale) < 1e-6
+
+
+def test_free_boundary_derivative_identity():
+    """``dp_a/da = -12 eta v(a) I_0(a)`` (T19) against the zone's chain rule (T20)."""
+    from tribology._land_cavity import _edge_pressure, _zone
+
+    rng = np.random.default_rng(5)
+    n = 40
+    h1, h2 = rng.uniform(0.3e-6, 10e-6, n), rng.uniform(0.3e-6, 10e-6, n)
+    v1, v2 = rng.uniform(-3e-3, 3e-3, n), rng.uniform(-3e-3, 3e-3, n)
+    a = rng.uniform(0.0, L, n)
+    p, dpda = _edge_pressure(a, h1, h2, v1, v2, ETA, L)
+    vals, grad = _zone(a, h1, h2, v1, v2, ETA, L)
+    np.testing.assert_allclose(p, vals[0], rtol=1e-13)
+    np.testing.assert_allclose(dpda, grad[0, 0], rtol=1e-12)
+
+
+def _switch_point(fun, lo, hi):
+    """Bisect the parameter where ``fun(x).branch`` changes, to 1e-14 relative."""
+    b_lo = fun(lo).branch[0]
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if fun(mid).branch[0] == b_lo:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-14 * abs(hi):
+            break
+    return fun(lo), fun(hi)
+
+
+@pytest.mark.parametrize("dp, rates", [(0.0, (-1e-3, 0.0, 4e-3)), (3e4, (-1e-3, 0.0, 4e-3)),
+                                       (3e4, (1e-3, -4e-3, -2e-3))])
+def test_continuous_across_the_full_film_cavity_switch(dp, rates):
+    v1, lo, hi = rates
+
+    def fun(v2):
+        return twisted_squeeze(2e-6, 7e-6, v1, v2, viscosity_pa_s=ETA, width_m=L,
+                               cavitation_dp_pa=dp)
+
+    left, right = _switch_point(fun, lo, hi)
+    assert {int(left.branch[0]), int(right.branch[0])} == {0, 1}
+    scale = abs(left.load_n_m[0]) + 1e-30
+    assert abs(left.load_n_m[0] - right.load_n_m[0]) < 1e-8 * scale
+    assert abs(left.moment_n[0] - right.moment_n[0]) < 1e-8 * scale * L
+
+
+def test_continuous_as_an_edge_starts_to_open():
+    for dp in (0.0, 3e4):
+        s = twisted_squeeze(2e-6, 7e-6, np.array([-1e-15, 1e-15]), -2e-3,
+                            viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
+        assert abs(s.load_n_m[1] / s.load_n_m[0] - 1.0) < 1e-9
+        assert abs(s.moment_n[1] / s.moment_n[0] - 1.0) < 1e-9

@@ -38,6 +38,7 @@ cavitated opening film is not part of this module.
 from __future__ import annotations
 
 import math
+from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -198,18 +199,32 @@ MOMENT_SERIES_THRESHOLD = 0.6
 MOMENT_SERIES_TERMS = 110
 
 
-def _binomial(n: int, k: int) -> float:
-    return float(math.comb(n, k))
-
-
-def _moment_series(e: NDArray[np.float64], power: int, n: int) -> NDArray[np.float64]:
-    """``K_n^(p)(e) = sum_k C(k+p-1, p-1) (-e)^k 2/(n+k+1)``, ``n + k`` even (T11)."""
-    par = n % 2
+@cache
+def _moment_coefficients(power: int, orders: int) -> NDArray[np.float64]:
+    """Series (T11) as a matrix: ``K_n = e^(n mod 2) sum_m C[m, n] (e^2)^m``."""
     m = np.arange(MOMENT_SERIES_TERMS)
-    k = 2 * m + par
-    coef = np.array([_binomial(int(kk) + power - 1, power - 1) for kk in k])
-    coef = coef * 2.0 / (n + k + 1.0) * (-1.0) ** par
-    return _horner(coef, e * e) * (e if par else 1.0)
+    coef = np.empty((MOMENT_SERIES_TERMS, orders))
+    for n in range(orders):
+        par = n % 2
+        k = 2 * m + par
+        binom = np.array([float(math.comb(int(kk) + power - 1, power - 1)) for kk in k])
+        coef[:, n] = binom * 2.0 / (n + k + 1.0) * (-1.0) ** par
+    return coef
+
+
+def _moment_series(e: NDArray[np.float64], power: int, orders: int) -> NDArray[np.float64]:
+    """``K_n^(p)(e) = sum_k C(k+p-1, p-1) (-e)^k 2/(n+k+1)``, ``n + k`` even (T11).
+
+    All orders at once: the powers ``(e^2)^m`` times the coefficient matrix (every term
+    of one order has one sign, so the sum is as accurate as Horner's rule).
+    """
+    flat = e.ravel()
+    powers = np.cumprod(np.broadcast_to(flat * flat, (MOMENT_SERIES_TERMS - 1, flat.size)),
+                        axis=0)
+    powers = np.vstack([np.ones((1, flat.size)), powers])
+    k = (powers.T @ _moment_coefficients(power, orders)).T
+    k[1::2] *= flat
+    return k.reshape((orders, *e.shape))
 
 
 def _moment_closed(e: NDArray[np.float64], power: int, n: int) -> NDArray[np.float64]:
@@ -219,7 +234,7 @@ def _moment_closed(e: NDArray[np.float64], power: int, n: int) -> NDArray[np.flo
     for j in range(n + 1):
         q = j - power + 1
         part = (np.log(hi / lo) if q == 0 else (hi**q - lo**q) / q)
-        acc = acc + _binomial(n, j) * (-1.0) ** (n - j) * part
+        acc = acc + math.comb(n, j) * (-1.0) ** (n - j) * part
     return acc / e ** (n + 1)
 
 
@@ -246,7 +261,12 @@ def gap_moments(e: ArrayLike, power: int, orders: int) -> NDArray[np.float64]:
         (T12) above (no cancellation near ``e = 0``).
     """
     e = np.asarray(e, dtype=float)
-    small = np.abs(e) < MOMENT_SERIES_THRESHOLD
-    el = np.where(small, MOMENT_SERIES_THRESHOLD, e)
-    return np.stack([np.where(small, _moment_series(e, power, n), _moment_closed(el, power, n))
-                     for n in range(orders)])
+    flat = e.ravel()
+    small = np.abs(flat) < MOMENT_SERIES_THRESHOLD
+    out = np.empty((orders, flat.size))
+    if np.any(small):
+        out[:, small] = _moment_series(flat[small], power, orders)
+    if not np.all(small):
+        el = flat[~small]
+        out[:, ~small] = np.stack([_moment_closed(el, power, n) for n in range(orders)])
+    return out.reshape((orders, *e.shape))
