@@ -115,6 +115,8 @@ class TwistLoads:
     lower_outer_gap_m: np.ndarray
     upper_inner_gap_m: np.ndarray
     upper_outer_gap_m: np.ndarray
+    station_stiffness: np.ndarray    # (N, 2, 2): d(f_A, m)/d(u, beta) of the films
+    station_damping: np.ndarray      # (N, 2, 2): d(f_A, m)/d(u', beta')
 
 
 class GrooveModes:
@@ -242,7 +244,7 @@ class GrooveModes:
         q_ext = self.project(np.broadcast_to(f_out, h_c.shape)) + blk.pb @ m_fric
         q_film = self.project(f_film) + blk.pb @ (m_lands + m_face)
         tw = TwistLoads(m_fric + m_face + m_lands, m_fric, m_face, m_lands, lo_in, lo_out,
-                        up_in, up_out)
+                        up_in, up_out, k_st, c_st)
         return GrooveLoads(
             axial_n_m=f_out + f_film, modal=q_ext + q_film, modal_external=q_ext,
             modal_film=q_film, lin=(self.matrix2(k_st), self.matrix2(c_st)),
