@@ -79,8 +79,36 @@ def _groove_row(stepper: ElasticStepper, st: ModalState, th: float) -> dict[str,
         "inertia_axial_force_n": ax.inertia_n_m * stepper.arc_m,
         "axial_force_n": float(np.sum(ax.axial_n_m) * arc),
         "u_m": ax.lower_gap_m - stepper.h_lo0, "groove_gap_lower_m": ax.lower_gap_m,
-        "axial_force_n_m": ax.axial_n_m,
+        "axial_force_n_m": ax.axial_n_m, **_twist_row(stepper, ax),
     }
+
+
+#: A flank edge closer to its land than this many roughness sigmas is in corner contact
+#: (Greenwood-Tripp load is below 1e-6 of its value at contact beyond ~4 sigma).
+CORNER_CONTACT_SIGMAS = 3.0
+
+
+def _twist_row(stepper: ElasticStepper, ax: Any) -> dict[str, Any]:
+    """Torque line loads and flank-edge gaps (two-way twist; no torque acts otherwise)."""
+    n = stepper.n_stations
+    tw = ax.twist
+    if tw is None:
+        zero = np.zeros(n)
+        gap = np.minimum(ax.lower_gap_m, ax.upper_gap_m)
+        return {"torque_nm_m": zero, "torque_friction_nm_m": zero, "torque_face_nm_m": zero,
+                "torque_lands_nm_m": zero, "torque_abs_max_nm_m": 0.0,
+                "flank_gap_min_m": float(np.min(gap)), "corner_contact_fraction": 0.0}
+    edges = np.stack([tw.lower_inner_gap_m, tw.lower_outer_gap_m, tw.upper_inner_gap_m,
+                      tw.upper_outer_gap_m])
+    limit = CORNER_CONTACT_SIGMAS * stepper.groove_modes.sigma
+    # a corner touches when one edge of a land is in contact and the other is not
+    corner = ((edges[0] < limit) ^ (edges[1] < limit)) | ((edges[2] < limit)
+                                                         ^ (edges[3] < limit))
+    return {"torque_nm_m": tw.torque_n, "torque_friction_nm_m": tw.friction_n,
+            "torque_face_nm_m": tw.face_n, "torque_lands_nm_m": tw.lands_n,
+            "torque_abs_max_nm_m": float(np.max(np.abs(tw.torque_n))),
+            "flank_gap_min_m": float(np.min(edges)),
+            "corner_contact_fraction": float(np.mean(corner))}
 
 
 def _no_groove_row(stepper: ElasticStepper, th: float) -> dict[str, Any]:
@@ -88,5 +116,7 @@ def _no_groove_row(stepper: ElasticStepper, th: float) -> dict[str, Any]:
     return {"ring_axial_velocity_m_s": stepper.piston_velocity_m_s(th),
             "ring_axial_position_m": math.nan, "groove_gap_lower_min_m": math.nan,
             "groove_gap_upper_min_m": math.nan,
-            "groove_gap_lower_m": np.full(stepper.n_stations, math.nan)}
+            "groove_gap_lower_m": np.full(stepper.n_stations, math.nan),
+            "torque_abs_max_nm_m": 0.0, "flank_gap_min_m": math.nan,
+            "corner_contact_fraction": 0.0}
 

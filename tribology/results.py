@@ -65,6 +65,9 @@ ELASTIC_ARRAYS: dict[str, str] = {
     "axial_force_n": "N",
     "twist_min_rad": "rad",
     "twist_max_rad": "rad",
+    "torque_abs_max_nm_m": "N m/m",
+    "flank_gap_min_m": "m",
+    "corner_contact_fraction": "-",
     "substeps": "-",
     "modal_iterations": "-",
 }
@@ -78,6 +81,10 @@ FIELD_ARRAYS: dict[str, str] = {
     "groove_gap_lower_m": "m",
     "radial_residual_n_m": "N/m",
     "axial_force_n_m": "N/m",
+    "torque_nm_m": "N m/m",
+    "torque_friction_nm_m": "N m/m",
+    "torque_face_nm_m": "N m/m",
+    "torque_lands_nm_m": "N m/m",
     "modal_coordinates": "sqrt(kg) m",
     "modal_velocities": "sqrt(kg) m/s",
 }
@@ -230,13 +237,19 @@ class ElasticCycleResult(CycleResult):
         a = self.arrays
         pos = a["ring_axial_position_m"]
         c = self.settings.get("groove", {}).get("axial_clearance_m", 1.0)
+        twist = np.maximum(np.abs(a["twist_min_rad"]), np.abs(a["twist_max_rad"]))
+        i_tw = int(np.argmax(twist))
         return {
             "groove_gap_lower_min_m": float(np.min(a["groove_gap_lower_min_m"])),
             "groove_gap_upper_min_m": float(np.min(a["groove_gap_upper_min_m"])),
             "ring_relative_axial_velocity_max_m_s": float(
                 np.max(np.abs(a["ring_relative_axial_velocity_m_s"]))),
-            "twist_abs_max_rad": float(max(np.max(np.abs(a["twist_min_rad"])),
-                                           np.max(np.abs(a["twist_max_rad"])))),
+            "twist_abs_max_rad": float(twist[i_tw]),
+            "twist_abs_max_crank_angle_deg": float(a["crank_angle_deg"][i_tw]),
+            "torque_abs_max_nm_m": float(np.max(a["torque_abs_max_nm_m"])),
+            "flank_gap_min_m": float(np.min(a["flank_gap_min_m"])),
+            "corner_contact_steps_fraction": float(np.mean(a["corner_contact_fraction"]
+                                                           > 0.0)),
             "fraction_on_lower_land": float(np.mean(pos < 0.25 * c)),
             "fraction_on_upper_land": float(np.mean(pos > 0.75 * c)),
         }

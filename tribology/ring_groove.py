@@ -145,6 +145,15 @@ class GrooveModes:
         """Lower land gap ``h_lo,0 + u`` at the stations (m) for modal coordinates ``x``."""
         return self.h_lo0 + x @ self.blk.u
 
+    def land_gap(self, x: np.ndarray) -> np.ndarray:
+        """Lower gap where the flooded switch reads it (m): the centroid line's flank point
+        for parallel flanks, the land's mid-width for twisted ones (the mean gap of the
+        twisted land film, :mod:`tribology.land_film`)."""
+        if not self.twist:
+            return self.lower_gap(x)
+        rc = land_centre_m(self.d, self.groove.land_width_m)
+        return self.lower_gap(x) - rc * (x @ self.blk.beta)
+
     def project(self, f: np.ndarray) -> np.ndarray:
         """Modal forces of an axial station load: uniform part exactly, the rest by P."""
         blk = self.blk
@@ -366,7 +375,7 @@ class GrooveModes:
         g = self.groove
         top = g.flooded_gap_m + g.flooded_band_m
         allow = 0.25 * g.flooded_band_m if g.flooded_band_m > 0 else 25e-9
-        lo0, lo1 = self.lower_gap(x0), self.lower_gap(x1)
+        lo0, lo1 = self.land_gap(x0), self.land_gap(x1)
         c = g.axial_clearance_m
         for h0, h1 in ((lo0, lo1), (c - lo0, c - lo1)):
             bad = (h0 > top) & (h1 < top - allow)
