@@ -62,18 +62,16 @@ def _zone(a: NDArray, h1: NDArray, h2: NDArray, v1: NDArray, v2: NDArray, eta: f
     k = gap_moments(e, 3, 5)
     dk = -3.0 * gap_moments(e, 4, 6)[1:]
     base = 3.0 * eta / hm**3
-    vals = np.empty((3, *a.shape))
+    q = np.array([2.0, 3.0, 4.0])[:, None]
+    scale = np.array([1.0, 0.5, -0.125])[:, None] * base * a**q
+    xm, xt = _ZONE_VM @ k, _ZONE_VT @ k
+    vals = scale * (vm * xm + vt * xt)
     loc = np.empty((3, 5, *a.shape))            # d/d(l, h_m, e, v_m, v_t)
-    for i, (pre, q) in enumerate(((1.0, 2), (0.5, 3), (-0.125, 4))):
-        scale = pre * base * a**q
-        xm, xt = np.tensordot(_ZONE_VM[i], k, 1), np.tensordot(_ZONE_VT[i], k, 1)
-        vals[i] = scale * (vm * xm + vt * xt)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            loc[i, 0] = np.where(a > 0.0, q * vals[i] / a, 0.0)
-        loc[i, 1] = -3.0 * vals[i] / hm
-        loc[i, 2] = scale * (vm * np.tensordot(_ZONE_VM[i], dk, 1)
-                             + vt * np.tensordot(_ZONE_VT[i], dk, 1))
-        loc[i, 3], loc[i, 4] = scale * xm, scale * xt
+    with np.errstate(divide="ignore", invalid="ignore"):
+        loc[:, 0] = np.where(a > 0.0, q * vals / a, 0.0)
+    loc[:, 1] = -3.0 * vals / hm
+    loc[:, 2] = scale * (vm * (_ZONE_VM @ dk) + vt * (_ZONE_VT @ dk))
+    loc[:, 3], loc[:, 4] = scale * xm, scale * xt
     # local (l, h_m, e, v_m, v_t) -> (a, h1, h2, v1, v2)
     de_dh1, de_dhr = -2.0 * hr / ssum**2, 2.0 * h1 / ssum**2
     dhr = ((h2 - h1) / length, 1.0 - t, t)       # d h_r / d(a, h1, h2)
@@ -122,62 +120,86 @@ def edge_root(h1: NDArray, h2: NDArray, v1: NDArray, v2: NDArray, eta: float, le
               dp: float) -> tuple[NDArray, NDArray, NDArray]:
     """Free boundary ``a`` of the inner edge zone (T19): ``(a, exists, error bound)``.
 
-    ``a`` is NaN where no root exists. Vectorised Newton on ``p_a(a) + dp = 0`` (``p_a``
-    decreasing on the bracket), a bisection step whenever Newton leaves the bracket; the
-    error bound is the last Newton correction ``|f/f'|`` plus the rounding of ``a``.
+    ``a`` is NaN where no root exists. On the bracket ``[lo, hi]`` (the opening interval)
+    ``p_a`` decreases and ``dp_a/da = 0`` at ``lo`` (``I_0(0) = 0``, or ``v(y0) = 0``), so
+    ``p_a`` is close to linear in ``w = (a - lo)^2``, with the slope
+    ``-6 eta (v1/h1^3`` at ``lo = 0``, ``v' I_0(y0)`` at ``lo = y0)``. Vectorised Newton in
+    ``w`` from ``w = 0`` (its first step is the parallel film's ``a^2 = dp h^3/(6 eta v)``),
+    a bisection step whenever Newton leaves the bracket. The error bound is the last
+    Newton correction (in ``a``) plus the rounding of ``a``.
     """
     lo, hi = _opening_bracket(v1, v2, length)
     f_hi = _edge_pressure(hi, h1, h2, v1, v2, eta, length)[0] + dp
-    exists = (v1 > 0.0) | (v2 > 0.0)
-    exists &= f_hi <= 0.0
+    exists = ((v1 > 0.0) | (v2 > 0.0)) & (f_hi <= 0.0)
     a = np.full(h1.shape, np.nan)
     err = np.zeros(h1.shape)
     if dp == 0.0:                                  # an opening edge: empty zone
         a = np.where(exists & (v1 > 0.0), 0.0, a)
-    todo = exists & np.isnan(a)
-    if not np.any(todo):
-        return a, exists, err
-    idx = np.nonzero(todo)[0]
-    args = (h1[idx], h2[idx], v1[idx], v2[idx])
-    lo_i, hi_i = lo[idx], hi[idx]
-    x = 0.5 * (lo_i + hi_i)
-    step = np.full(idx.shape, np.inf)
-    for _ in range(MAX_ITERATIONS):
-        f, df = _edge_pressure(x, *args, eta, length)
-        f = f + dp
-        lo_i = np.where(f >= 0.0, x, lo_i)
-        hi_i = np.where(f <= 0.0, x, hi_i)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(df < 0.0, -f / df, np.nan)
-        done = np.abs(step) <= STEP_TOLERANCE * length
-        new = x + step
-        # a converged Newton step may land on the collapsed bracket: keep it
-        bad = ~((new > lo_i) & (new < hi_i)) & ~done
-        x = np.where(bad, 0.5 * (lo_i + hi_i), new)
-        if np.all(done):
-            break
-    a[idx] = x
-    err[idx] = np.where(np.isfinite(step), np.abs(step), hi_i - lo_i) + 4e-16 * length
+    todo = np.nonzero(exists & np.isnan(a))[0]
+    if todo.size:
+        a[todo], err[todo] = _newton_in_w(lo[todo], hi[todo],
+                                          [x[todo] for x in (h1, h2, v1, v2)], eta, length,
+                                          dp)
     return a, exists, err
+
+
+def _newton_in_w(lo, hi, args, eta, length, dp):
+    """Safeguarded Newton of :func:`edge_root` (shrinking set of unconverged stations)."""
+    h1, h2, v1, v2 = args
+    p_lo, _ = _edge_pressure(lo, *args, eta, length)
+    i0_lo = lo * (h1 + h1 + (h2 - h1) * lo / length) / (
+        2.0 * h1 * h1 * (h1 + (h2 - h1) * lo / length) ** 2)
+    f = p_lo + dp
+    dfdw = -6.0 * eta * np.where(lo > 0.0, (v2 - v1) / length * i0_lo, v1 / h1**3)
+    span = hi - lo
+    w_lo, w_hi = np.zeros(lo.shape), span * span
+    w = np.zeros(lo.shape)
+    a, err = lo.copy(), np.full(lo.shape, np.inf)
+    act = np.arange(lo.size)
+    for _ in range(MAX_ITERATIONS):
+        wa = w[act]
+        w_lo[act] = np.where(f >= 0.0, wa, w_lo[act])
+        w_hi[act] = np.where(f <= 0.0, wa, w_hi[act])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            new = np.where(dfdw < 0.0, wa - f / dfdw, np.nan)
+        # inclusive: a converged step below the ulp of w lands on the bracket's end
+        bad = ~((new >= w_lo[act]) & (new <= w_hi[act]))
+        new = np.where(bad, 0.5 * (w_lo[act] + w_hi[act]), new)
+        # the correction in a (Newton), or the bracket's width in a (bisection)
+        width = np.sqrt(w_hi[act]) - np.sqrt(w_lo[act])
+        err[act] = np.where(bad, width, np.abs(np.sqrt(new) - np.sqrt(wa)))
+        w[act] = new
+        a[act] = lo[act] + np.sqrt(new)
+        done = err[act] <= STEP_TOLERANCE * length
+        act = act[~done]
+        if act.size == 0:
+            break
+        f, df = _edge_pressure(a[act], *(x[act] for x in args), eta, length)
+        f = f + dp
+        dfdw = df / (2.0 * np.sqrt(w[act]))
+    return a, err + 4e-16 * length
 
 
 _MIRROR = np.array([0, 2, 1, 4, 3])   # (a, h1, h2, v1, v2) of the mirrored land
 
 
-def _zone_solution(a: NDArray, h1, h2, v1, v2, eta, length, mirrored: bool):
-    """Values ``(p_a, W, M)`` and gradients of a zone of width ``a``, in land coordinates.
+def _zone_pair(a: NDArray, ap: NDArray, args, eta: float, length: float):
+    """Values ``(p_a, W, M)`` and gradients of the inner zone (width ``a``) and of the
+    outer zone (width ``ap``), in land coordinates, in one batch.
 
-    ``mirrored``: the outer zone, solved as the inner zone of ``y -> L - y``; its moment
+    The outer zone is the inner zone of the mirrored land ``y -> L - y``: its moment
     changes sign and its edge derivatives swap.
     """
-    if mirrored:
-        h1, h2, v1, v2 = h2, h1, v2, v1
-    vals, grad = _zone(a, h1, h2, v1, v2, eta, length)
-    if mirrored:
-        vals[2] = -vals[2]
-        grad = grad[:, _MIRROR]
-        grad[2] = -grad[2]
-    return vals, grad
+    h1, h2, v1, v2 = args
+    n = a.size
+    vals, grad = _zone(np.concatenate([a, ap]), np.concatenate([h1, h2]),
+                       np.concatenate([h2, h1]), np.concatenate([v1, v2]),
+                       np.concatenate([v2, v1]), eta, length)
+    vin, gin = vals[:, :n], grad[:, :, :n]
+    vout, gout = vals[:, n:].copy(), grad[:, _MIRROR, n:]
+    vout[2] = -vout[2]
+    gout[2] = -gout[2]
+    return (vin, gin), (vout, gout)
 
 
 def _assemble(a, ap, zin, zout, dp, length):
@@ -208,8 +230,13 @@ def cavitated(full, opening: NDArray, h1: NDArray, h2: NDArray, v1: NDArray, v2:
     """
     idx = np.nonzero(opening)[0]
     args = (h1[idx], h2[idx], v1[idx], v2[idx])
-    a, ok_in, err_a = edge_root(*args, eta, length, dp)
-    ap, ok_out, err_b = edge_root(args[1], args[0], args[3], args[2], eta, length, dp)
+    # the inner root and the outer one (the mirrored land's inner root) in one batch
+    both = [np.concatenate(pair) for pair in zip(args, (args[1], args[0], args[3], args[2]),
+                                                 strict=True)]
+    roots, ok, errs = edge_root(*both, eta, length, dp)
+    m = idx.size
+    a, ap, ok_in, ok_out = roots[:m], roots[m:], ok[:m], ok[m:]
+    err_a, err_b = errs[:m], errs[m:]
     cav = ok_in & ok_out
     cav[cav] = a[cav] < length - ap[cav]
     if not np.any(cav):
@@ -217,8 +244,7 @@ def cavitated(full, opening: NDArray, h1: NDArray, h2: NDArray, v1: NDArray, v2:
     sel = idx[cav]
     a, ap = a[cav], ap[cav]
     sub = tuple(x[cav] for x in args)
-    zin = _zone_solution(a, *sub, eta, length, mirrored=False)
-    zout = _zone_solution(ap, *sub, eta, length, mirrored=True)
+    zin, zout = _zone_pair(a, ap, sub, eta, length)
     load, moment, dload, dmom = _assemble(a, ap, zin, zout, dp, length)
     out = [x.copy() for x in full]
     out[0][sel], out[1][sel] = load, moment

@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from analytic.errors import InputError
+from tribology.contact import TABLE_LAMBDA_MAX
 from tribology.groove import Groove, flooded_fraction
 from tribology.tilted_pad import gap_moments
 
@@ -289,7 +290,11 @@ def asperity_land(rough: Any, composite_modulus_pa: float, gap_inner_m: NDArray,
     jac = np.zeros((*h1.shape, 2, 2))
     span = np.abs(h2 - h1) / rough.sigma_m
     closed = (span >= ASPERITY_CLOSED_FORM_MIN_SPAN) & (rough.f52_method == "exact")
-    for mask, fn in ((closed, _asperity_closed), (~closed, _asperity_quadrature)):
+    # no asperity load where the whole land is beyond the table's end (F_5/2(12) ~ 1e-35,
+    # zero in land_reaction too)
+    touching = np.minimum(h1, h2) < TABLE_LAMBDA_MAX * rough.sigma_m
+    for mask, fn in ((closed & touching, _asperity_closed),
+                     (~closed & touching, _asperity_quadrature)):
         if np.any(mask):
             w, m, dw, dm = fn(rough, composite_modulus_pa, h1[mask], h2[mask], width_m)
             load[mask], moment[mask] = w, m

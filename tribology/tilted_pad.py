@@ -212,6 +212,16 @@ def _moment_coefficients(power: int, orders: int) -> NDArray[np.float64]:
     return coef
 
 
+def _terms_needed(e2_max: float) -> int:
+    """Series terms for ``(2m + 3)^3 (e^2)^m < 1e-18`` at the largest ``e^2`` of a batch."""
+    if e2_max <= 1e-300:
+        return 1
+    m = 1.0
+    for _ in range(4):                  # fixed point of m = (ln 1e-18 - 3 ln(2m+3)) / ln e^2
+        m = max((math.log(1e-18) - 3.0 * math.log(2.0 * m + 3.0)) / math.log(e2_max), 1.0)
+    return min(math.ceil(m) + 2, MOMENT_SERIES_TERMS)
+
+
 def _moment_series(e: NDArray[np.float64], power: int, orders: int) -> NDArray[np.float64]:
     """``K_n^(p)(e) = sum_k C(k+p-1, p-1) (-e)^k 2/(n+k+1)``, ``n + k`` even (T11).
 
@@ -219,10 +229,14 @@ def _moment_series(e: NDArray[np.float64], power: int, orders: int) -> NDArray[n
     of one order has one sign, so the sum is as accurate as Horner's rule).
     """
     flat = e.ravel()
-    powers = np.cumprod(np.broadcast_to(flat * flat, (MOMENT_SERIES_TERMS - 1, flat.size)),
-                        axis=0)
-    powers = np.vstack([np.ones((1, flat.size)), powers])
-    k = (powers.T @ _moment_coefficients(power, orders)).T
+    e2 = flat * flat
+    terms = _terms_needed(float(e2.max(initial=0.0)))
+    powers = np.empty((terms, flat.size))
+    powers[0] = 1.0
+    if terms > 1:
+        powers[1:] = e2
+        np.cumprod(powers[1:], axis=0, out=powers[1:])
+    k = (powers.T @ _moment_coefficients(power, orders)[:terms]).T
     k[1::2] *= flat
     return k.reshape((orders, *e.shape))
 
