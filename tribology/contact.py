@@ -63,7 +63,7 @@ the local film ``h(x)`` across the face; integrate ``p_a(h(x))`` for the load ``
 from __future__ import annotations
 
 import math
-from functools import cache
+from functools import cache, partial
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -389,18 +389,13 @@ _LAGUERRE_MIN_LAMBDA_HIGH = 2.0
 def _half_order_bessel_high(lam: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
     """``(F_7/2, F_9/2)`` for ``lam > 0`` by the Bessel-K route, two more recurrence steps.
 
+    From ``e^{-lam^2/4} D_{-5/2}``, ``D_{-7/2}`` (i.e. ``F_3/2``, ``F_5/2``):
     ``D_{-9/2} = (2/7)(D_{-5/2} - lam D_{-7/2})``, ``D_{-11/2} = (2/9)(D_{-7/2} - lam D_{-9/2})``
     (``D_{nu-1} = (lam D_nu - D_{nu+1}) / nu``, as the module docstring).
     """
-    x = 0.25 * lam * lam
-    k14 = special.kve(0.25, x)
-    k34 = special.kve(0.75, x)
-    scale = np.exp(-0.5 * lam * lam)
-    e_m12 = np.sqrt(lam / (2.0 * math.pi)) * k14 * scale
-    e_p12 = lam**1.5 * (k14 + k34) / (2.0 * _SQRT2PI) * scale
-    e_m32 = 2.0 * (e_p12 - lam * e_m12)
-    e_m52 = (2.0 / 3.0) * (e_m12 - lam * e_m32)
-    e_m72 = 0.4 * (e_m32 - lam * e_m52)
+    f32, f52 = _half_order_bessel(lam)
+    e_m52 = f32 * _SQRT2PI / special.gamma(2.5)
+    e_m72 = f52 * _SQRT2PI / special.gamma(3.5)
     e_m92 = (2.0 / 7.0) * (e_m52 - lam * e_m72)
     e_m112 = (2.0 / 9.0) * (e_m72 - lam * e_m92)
     return (special.gamma(4.5) / _SQRT2PI * e_m92,
@@ -408,13 +403,15 @@ def _half_order_bessel_high(lam: NDArray[np.float64]) -> tuple[NDArray, NDArray]
 
 
 def _half_order_high(n: float, lam: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``F_n`` for ``n = 7/2, 9/2``: pbdv, Bessel-K, then Gauss-Laguerre from ``lam > 2``."""
     out = np.empty_like(lam)
-    small = lam <= _BESSEL_MIN_LAMBDA
-    large = lam > _LAGUERRE_MIN_LAMBDA_HIGH
-    mid = ~(small | large)
-    out[small] = _half_order_pbdv(n, lam[small])
-    out[mid] = _half_order_bessel_high(lam[mid])[0 if n == 3.5 else 1]
-    out[large] = _large_lambda(n, lam[large])
+    pick = np.digitize(lam, [_BESSEL_MIN_LAMBDA, _LAGUERRE_MIN_LAMBDA_HIGH], right=True)
+    routes = (partial(_half_order_pbdv, n),
+              lambda x: _half_order_bessel_high(x)[0 if n == 3.5 else 1],
+              partial(_large_lambda, n))
+    for k, route in enumerate(routes):
+        sel = pick == k
+        out[sel] = route(lam[sel])
     return out
 
 

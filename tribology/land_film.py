@@ -36,7 +36,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from analytic.errors import InputError
 from tribology.contact import TABLE_LAMBDA_MAX
-from tribology.groove import Groove, flooded_fraction
+from tribology.groove import (
+    Groove,
+    _check_dp,  # one wording of the argument checks
+    flooded_fraction,
+)
+from tribology.tilted_pad import _positive_scalar as _positive
 from tribology.tilted_pad import gap_moments
 
 #: Gauss-Legendre pairs ``(+s, -s)`` of the asperity integral's quadrature branch.
@@ -86,13 +91,6 @@ class TwistedSqueeze(NamedTuple):
     boundary_error_m: NDArray[np.float64]
 
 
-def _positive(name: str, value: float) -> float:
-    v = float(value)
-    if not (math.isfinite(v) and v > 0.0):
-        raise InputError(name, value, "> 0 (finite)")
-    return v
-
-
 def _edges_to_centre(h1: NDArray, h2: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """``h_m, e`` and ``de/dh1, de/dh2`` of the edge gaps (``dh_m/dh_i = 1/2``)."""
     s = h1 + h2
@@ -137,13 +135,6 @@ def full_film(h1: NDArray, h2: NDArray, v1: NDArray, v2: NDArray, eta: float,
     d_rate[:, 0, 0], d_rate[:, 0, 1] = 0.5 * (dw_vm - dw_vt), 0.5 * (dw_vm + dw_vt)
     d_rate[:, 1, 0], d_rate[:, 1, 1] = 0.5 * (dm_vm - dm_vt), 0.5 * (dm_vm + dm_vt)
     return load, moment, d_gap, d_rate
-
-
-def _check_dp(dp: float) -> float:
-    v = float(dp)
-    if math.isnan(v) or v < 0.0:
-        raise InputError("cavitation_dp_pa", dp, ">= 0 (ambient minus cavitation pressure)")
-    return v
 
 
 def twisted_squeeze(gap_inner_m: ArrayLike, gap_outer_m: ArrayLike, rate_inner_m_s: ArrayLike,
