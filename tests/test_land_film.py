@@ -22,6 +22,7 @@ from tribology.contact import (
     f52_closed_form,
     f72_closed_form,
     f92_closed_form,
+    gt_f72_f92,
 )
 from tribology.groove import Groove, land_reaction
 from tribology.land_film import (
@@ -81,6 +82,11 @@ def test_f72_f92_closed_forms_and_their_derivative_identities():
     for n, fn in ((3.5, f72_closed_form), (4.5, f92_closed_form)):
         ref = np.array([_gt_reference(n, x) for x in lam])
         assert np.max(np.abs(fn(lam) / ref - 1.0)) < 2e-10
+    # the ln-F tables the asperity integral uses, off their grid
+    off = np.linspace(-3.99, 11.99, 4001) + 0.0012345
+    f7, f9 = gt_f72_f92(off)
+    assert np.max(np.abs(f7 / f72_closed_form(off) - 1.0)) < 1e-11
+    assert np.max(np.abs(f9 / f92_closed_form(off) - 1.0)) < 1e-11
     # d F_n / d lam = -n F_(n-1), by a central difference of the closed forms
     x, d = np.linspace(-3.0, 6.0, 19), 1e-5
     for n, fn, lower in ((3.5, f72_closed_form, f52_closed_form),
@@ -238,7 +244,7 @@ def test_asperity_continuous_across_the_closed_form_switch():
     h1 = np.full(2, 0.4e-6)
     h2 = h1 + s * (1.0 + np.array([-1e-12, 1e-12]))
     w, m, jac = asperity_land(ROUGH, E_PRIME, h1, h2, L)
-    assert abs(w[1] / w[0] - 1.0) < 1e-9 and abs(m[1] / m[0] - 1.0) < 1e-9
+    assert abs(w[1] / w[0] - 1.0) < 1e-10 and abs(m[1] / m[0] - 1.0) < 1e-10
     assert np.max(np.abs(jac[1] / jac[0] - 1.0)) < 1e-8
 
 

@@ -434,3 +434,25 @@ def f92_closed_form(lam: ArrayLike) -> NDArray[np.float64]:
 def f52_polynomial_root() -> float:
     """``lambda`` from which the clamped eq. (40) is zero (its root 2.2239, at most 4)."""
     return min(_poly_root(F52_POLYNOMIAL), 4.0)
+
+
+@cache
+def _table_f72() -> _LogTable:
+    lam = _table_grid()
+    return _LogTable(lam, f72_closed_form(lam), -3.5 * f52_closed_form(lam))
+
+
+@cache
+def _table_f92() -> _LogTable:
+    lam = _table_grid()
+    return _LogTable(lam, f92_closed_form(lam), -4.5 * f72_closed_form(lam))
+
+
+def gt_f72_f92(lam: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(F_7/2(lam), F_9/2(lam))`` fast: ln-F interpolants as :func:`gt_f52` (exact method).
+
+    The antiderivatives of ``F_5/2`` over a linear film (``int F_5/2 = -F_7/2/(7/2)``,
+    ``int F_7/2 = -F_9/2/(9/2)``); closed forms below the table, 0 above it.
+    """
+    return (_eval_table(_table_f72(), f72_closed_form, None, lam, False)[0],
+            _eval_table(_table_f92(), f92_closed_form, None, lam, False)[0])

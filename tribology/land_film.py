@@ -203,45 +203,43 @@ def _asperity_quadrature(rough: Any, modulus: float, h1: NDArray, h2: NDArray, l
         hi = np.where(half > 0.0, s_root, np.where(half == 0.0, flat, 1.0))
         lo = np.where(half < 0.0, s_root, -1.0)
     mid, rad = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    area = np.zeros((4, *h1.shape))             # A, B, dA/dh1, dA/dh2 (B's below)
-    dmom = np.zeros((2, *h1.shape))
-    for sgn in (1.0, -1.0):
-        s = mid[None, :] + sgn * rad[None, :] * _GL_S[:, None]
-        w = _GL_W[:, None] * rad[None, :]
-        h = 0.5 * (1.0 - s) * h1 + 0.5 * (1.0 + s) * h2
-        p, dpdh = asperity_pressure_and_derivative(rough, modulus, h)
-        area[0] += np.sum(w * p, axis=0)
-        area[1] += np.sum(w * s * p, axis=0)
-        area[2] += np.sum(w * dpdh * 0.5 * (1.0 - s), axis=0)
-        area[3] += np.sum(w * dpdh * 0.5 * (1.0 + s), axis=0)
-        dmom[0] += np.sum(w * s * dpdh * 0.5 * (1.0 - s), axis=0)
-        dmom[1] += np.sum(w * s * dpdh * 0.5 * (1.0 + s), axis=0)
+    # all nodes at once: rows (+s_k, -s_k) pairs, so the sums below are symmetric
+    s = mid[None, :] + np.concatenate([_GL_S, -_GL_S])[:, None] * rad[None, :]
+    w = np.concatenate([_GL_W, _GL_W])[:, None] * rad[None, :]
+    p, dpdh = asperity_pressure_and_derivative(rough, modulus, 0.5 * (1.0 - s) * h1
+                                               + 0.5 * (1.0 + s) * h2)
+    npair = _GL_S.size
+
+    def pair_sum(x):         # sum over the (+s, -s) pairs, the pairs added first
+        return np.sum(x[:npair] + x[npair:], axis=0)
+
+    wl, wr = w * 0.5 * (1.0 - s), w * 0.5 * (1.0 + s)
+    area = (pair_sum(w * p), pair_sum(w * s * p), pair_sum(wl * dpdh), pair_sum(wr * dpdh))
+    dmom = np.stack([pair_sum(wl * s * dpdh), pair_sum(wr * s * dpdh)])
     # boundary terms of a moving limit vanish: the clamped polynomial is 0 at its root
     return (0.5 * length * area[0], 0.25 * length**2 * area[1],
-            0.5 * length * area[2:], 0.25 * length**2 * dmom)
+            0.5 * length * np.stack(area[2:]), 0.25 * length**2 * dmom)
 
 
 def _asperity_closed(rough: Any, modulus: float, h1: NDArray, h2: NDArray, length: float
                      ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """Exact integral of ``K F_5/2(lambda(y))`` through ``F_7/2``, ``F_9/2`` (T17).
 
+    The three from the ln-F tables of :mod:`tribology.contact` (< 1.2e-11 relative).
+
     ``Phi_7 = (2/7) F_7/2``, ``Phi_9 = (4/63) F_9/2`` (``Phi_7' = -F_5/2``,
     ``Phi_9' = -Phi_7``); ``A = int_-1^1 F_5/2 ds = 2 (Phi_7(l1) - Phi_7(l2)) / D`` and
     ``B = int s F_5/2 ds = 4 [-(D/2)(Phi_7(l1) + Phi_7(l2)) + Phi_9(l1) - Phi_9(l2)] / D^2``
     with ``D = l2 - l1`` (used for ``|D| >=`` :data:`ASPERITY_CLOSED_FORM_MIN_SPAN`).
     """
-    from tribology.contact import (
-        asperity_pressure_coefficient_pa,
-        f52_closed_form,
-        f72_closed_form,
-        f92_closed_form,
-    )
+    from tribology.contact import asperity_pressure_coefficient_pa, gt_f52, gt_f72_f92
 
     k = asperity_pressure_coefficient_pa(rough, modulus)
     sigma = rough.sigma_m
     l1, l2 = h1 / sigma, h2 / sigma
     lam = np.concatenate([l1, l2])
-    f5, f7, f9 = f52_closed_form(lam), f72_closed_form(lam), f92_closed_form(lam)
+    f5 = gt_f52(lam)
+    f7, f9 = gt_f72_f92(lam)
     n = l1.size
     f5a, f5b = f5[:n], f5[n:]
     p7a, p7b = (2.0 / 7.0) * f7[:n], (2.0 / 7.0) * f7[n:]
