@@ -169,7 +169,9 @@ def _fd_jacobian(fun, x, rel=1e-6):
 # (e = 0.9994 there, where the film's value carries ~1e-11 of rounding: a larger step)
 FULL_CASES = [((2e-6, 7e-6, -1e-3, -3e-3), 1e-6), ((0.6e-6, 9.6e-6, -2e-3, -1e-4), 1e-6),
               ((4e-6, 4.0000001e-6, -1e-3, -1e-3), 1e-6), ((9.9e-6, 9.8e-6, -3e-3, -1e-3), 1e-6),
-              ((0.2e-6, 0.9e-6, -1e-4, -5e-4), 1e-6), ((-0.1e-6, 1.5e-6, -1e-3, -2e-3), 1e-4)]
+              ((0.2e-6, 0.9e-6, -1e-4, -5e-4), 1e-6), ((-0.1e-6, 1.5e-6, -1e-3, -2e-3), 1e-4),
+              # cavitated (one edge opening), in the flooded band and in asperity contact
+              ((9.5e-6, 10.3e-6, -1e-3, 2e-3), 1e-6), ((0.4e-6, 2.5e-6, -1e-3, 3e-3), 1e-6)]
 
 
 @pytest.mark.parametrize("case, rel", FULL_CASES)
@@ -185,6 +187,18 @@ def test_jacobians_against_central_differences(case, rel):
     fd = _fd_jacobian(fun, case, rel)
     scale = np.abs(jac).max(axis=1, keepdims=True)
     assert np.max(np.abs(jac - fd) / scale) < 1e-6
+
+
+def test_pure_rotation_of_a_parallel_land():
+    h, vt = 5e-6, 1e-3          # inner edge closing, outer opening at the same speed
+    full = twisted_squeeze(h, h, -vt, vt, viscosity_pa_s=ETA, width_m=L,
+                           cavitation_dp_pa=math.inf)
+    assert full.load_n_m[0] == 0.0
+    assert full.moment_n[0] == pytest.approx(-ETA * L**4 * vt / (30 * h**3), rel=1e-14)
+    cav = twisted_squeeze(h, h, -vt, vt, viscosity_pa_s=ETA, width_m=L)
+    # no tension: the opening half cavitates, the closing half pushes the ring away
+    assert cav.branch[0] == 1 and cav.load_n_m[0] > 0.0 and cav.moment_n[0] < 0.0
+    assert L / 2 < cav.inner_boundary_m[0] < L and cav.outer_boundary_m[0] == L
 
 
 def test_full_film_damping_is_reciprocal_and_dissipative():

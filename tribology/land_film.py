@@ -12,14 +12,14 @@ isoviscous, gauge pressure 0 at both edges:
 
 Full film in closed form through the central moments ``K_n = int_-1^1 s^n (1 + e s)^-3 ds``
 of the gap weight (:func:`tribology.tilted_pad.gap_moments`; ``h = h_m (1 + e s)``,
-``s = 2y/L - 1``, ``dh/dt = v_m + v_t s``), docs/twist_kernels.md s.4, eqs. T10-T16:
+``s = 2y/L - 1``, ``dh/dt = v_m + v_t s``), docs/twist_kernels.md s.4, eqs. T10-T21:
 
     W = -(3 eta L^3 / (2 h_m^3)) (v_m S11 + v_t S12 / 2)                        (T14)
     M = -(3 eta L^4 / (8 h_m^3)) (v_m S12 + v_t S22 / 2)                        (T15)
 
 with ``S_ab = K_(a+b) - K_a K_b / K_0`` (the weight's covariances; no cancellation as
 ``h1 -> h2``). ``M`` is the moment about the land's mid-width, ``int (y - L/2) p dy``.
-Cavitation (``p >= -dp_cav``) with Swift-Stieber free boundaries is in
+Cavitation (``p >= -dp_cav``, T16) with Swift-Stieber free boundaries (T19-T21) is in
 :mod:`tribology._land_cavity`; asperity contact integrates the Greenwood-Tripp pressure of
 ``h(y)`` over the land exactly (:func:`asperity_land`), the flooded switch takes the mean
 gap. All per unit circumferential length, force + away from the land (as
@@ -35,7 +35,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from analytic.errors import InputError
-from tribology.contact import TABLE_LAMBDA_MAX
+from tribology._land_cavity import cavitated
+from tribology.contact import (
+    TABLE_LAMBDA_MAX,
+    asperity_pressure_and_derivative,
+    asperity_pressure_coefficient_pa,
+    f52_polynomial_root,
+    gt_f52,
+    gt_f72_f92,
+)
 from tribology.groove import (
     Groove,
     _check_dp,  # one wording of the argument checks
@@ -72,7 +80,7 @@ class TwistedLandReaction(NamedTuple):
 
 
 class TwistedSqueeze(NamedTuple):
-    """Squeeze film of a linear gap and rate (T10-T17) with its exact Jacobians.
+    """Squeeze film of a linear gap and rate (T10-T21) with its exact Jacobians.
 
     ``load_n_m`` and ``moment_n`` (about mid-width), shape ``(n,)``; ``d_gap`` and
     ``d_rate`` shape ``(n, 2, 2)`` as :class:`TwistedLandReaction`; ``branch``: 0 full
@@ -140,7 +148,7 @@ def full_film(h1: NDArray, h2: NDArray, v1: NDArray, v2: NDArray, eta: float,
 def twisted_squeeze(gap_inner_m: ArrayLike, gap_outer_m: ArrayLike, rate_inner_m_s: ArrayLike,
                     rate_outer_m_s: ArrayLike, *, viscosity_pa_s: float, width_m: float,
                     cavitation_dp_pa: float = 0.0) -> TwistedSqueeze:
-    """Squeeze film of a land with linear gap and rate, cavitated at ``-dp_cav`` (T10-T17).
+    """Squeeze film of a land with linear gap and rate, cavitated at ``-dp_cav`` (T10-T21).
 
     Parameters
     ----------
@@ -158,8 +166,6 @@ def twisted_squeeze(gap_inner_m: ArrayLike, gap_outer_m: ArrayLike, rate_inner_m
     -------
     TwistedSqueeze
     """
-    from tribology._land_cavity import cavitated
-
     eta = _positive("viscosity_pa_s", viscosity_pa_s)
     length = _positive("width_m", width_m)
     dp = _check_dp(cavitation_dp_pa)
@@ -190,8 +196,6 @@ def _asperity_quadrature(rough: Any, modulus: float, h1: NDArray, h2: NDArray, l
     For the polynomial ``F_5/2`` (eq. 40, clamped at its root ``r``) the rule runs over
     the part of the land where ``lambda < r`` only, so it is exact (degree <= 6).
     """
-    from tribology.contact import asperity_pressure_and_derivative, f52_polynomial_root
-
     lo, hi = np.full(h1.shape, -1.0), np.full(h1.shape, 1.0)
     if rough.f52_method == "polynomial":
         # h(s) = hc + half s stays below the root's gap on [lo, hi]
@@ -232,8 +236,6 @@ def _asperity_closed(rough: Any, modulus: float, h1: NDArray, h2: NDArray, lengt
     ``B = int s F_5/2 ds = 4 [-(D/2)(Phi_7(l1) + Phi_7(l2)) + Phi_9(l1) - Phi_9(l2)] / D^2``
     with ``D = l2 - l1`` (used for ``|D| >=`` :data:`ASPERITY_CLOSED_FORM_MIN_SPAN`).
     """
-    from tribology.contact import asperity_pressure_coefficient_pa, gt_f52, gt_f72_f92
-
     k = asperity_pressure_coefficient_pa(rough, modulus)
     sigma = rough.sigma_m
     l1, l2 = h1 / sigma, h2 / sigma
