@@ -438,3 +438,19 @@ def test_continuous_as_an_edge_starts_to_open():
                             viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
         assert abs(s.load_n_m[1] / s.load_n_m[0] - 1.0) < 1e-9
         assert abs(s.moment_n[1] / s.moment_n[0] - 1.0) < 1e-9
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("p_cav", [None, P_AMB - 5e4])
+def test_wild_iterates_stay_finite(p_cav):
+    """Gaps through the land and rates over 9 decades (a Newton iterate's worst): finite."""
+    rng = np.random.default_rng(11)
+    n = 2000
+    h1, h2 = rng.uniform(-10e-6, 50e-6, n), rng.uniform(-10e-6, 50e-6, n)
+    v1 = rng.choice([-1.0, 1.0], n) * 10.0 ** rng.uniform(-9, 0, n)
+    v2 = rng.choice([-1.0, 1.0], n) * 10.0 ** rng.uniform(-9, 0, n)
+    v1[:50], v2[25:75] = 0.0, 0.0
+    h2[100:200], v2[150:200] = h1[100:200], v1[150:200]
+    r = twisted_land_reaction(Groove(cavitation_pressure_pa=p_cav), h1, h2, v1, v2, **KW)
+    for field in r:
+        assert np.all(np.isfinite(field))
