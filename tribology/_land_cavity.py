@@ -1,4 +1,4 @@
-"""Cavitated branches of the twisted land film (:mod:`tribology.land_film`), eqs. T16, T19-T21.
+"""Cavitated branches of the twisted land film (:mod:`tribology.land_film`), eqs. T18-T21.
 
 Where the land opens (``dh/dt > 0`` somewhere) the film cannot go below the cavitation
 gauge pressure ``-dp_cav``. Swift-Stieber: a cavity ``(a, b)`` at ``p = -dp_cav`` between

@@ -19,7 +19,7 @@ of the gap weight (:func:`tribology.tilted_pad.gap_moments`; ``h = h_m (1 + e s)
 
 with ``S_ab = K_(a+b) - K_a K_b / K_0`` (the weight's covariances; no cancellation as
 ``h1 -> h2``). ``M`` is the moment about the land's mid-width, ``int (y - L/2) p dy``.
-Cavitation (``p >= -dp_cav``, T16) with Swift-Stieber free boundaries (T19-T21) is in
+Cavitation (``p >= -dp_cav``, T18) with Swift-Stieber free boundaries (T19-T21) is in
 :mod:`tribology._land_cavity`; asperity contact integrates the Greenwood-Tripp pressure of
 ``h(y)`` over the land exactly (:func:`asperity_land`), the flooded switch takes the mean
 gap. All per unit circumferential length, force + away from the land (as
@@ -56,7 +56,7 @@ from tribology.tilted_pad import gap_moments
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(16)
 _GL_S = _GL_NODES[_GL_NODES > 0.0]
 _GL_W = _GL_WEIGHTS[_GL_NODES > 0.0]
-#: ``|lambda2 - lambda1|`` below which the asperity integral uses the quadrature (T18).
+#: ``|lambda2 - lambda1|`` below which the asperity integral uses the quadrature (T17).
 ASPERITY_CLOSED_FORM_MIN_SPAN = 1.0
 
 
@@ -191,7 +191,7 @@ def twisted_squeeze(gap_inner_m: ArrayLike, gap_outer_m: ArrayLike, rate_inner_m
 # --- asperity contact over the land ------------------------------------------------------
 def _asperity_quadrature(rough: Any, modulus: float, h1: NDArray, h2: NDArray, length: float
                          ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Gauss-Legendre (16 nodes in symmetric pairs) of ``p_a(h(y))`` over the land (T18).
+    """Gauss-Legendre (16 nodes in symmetric pairs) of ``p_a(h(y))`` over the land (T17).
 
     For the polynomial ``F_5/2`` (eq. 40, clamped at its root ``r``) the rule runs over
     the part of the land where ``lambda < r`` only, so it is exact (degree <= 6).
@@ -227,7 +227,7 @@ def _asperity_quadrature(rough: Any, modulus: float, h1: NDArray, h2: NDArray, l
 
 def _asperity_closed(rough: Any, modulus: float, h1: NDArray, h2: NDArray, length: float
                      ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Exact integral of ``K F_5/2(lambda(y))`` through ``F_7/2``, ``F_9/2`` (T17).
+    """Exact integral of ``K F_5/2(lambda(y))`` through ``F_7/2``, ``F_9/2`` (T16).
 
     The three from the ln-F tables of :mod:`tribology.contact` (< 1.2e-11 relative).
 
@@ -261,7 +261,7 @@ def _asperity_closed(rough: Any, modulus: float, h1: NDArray, h2: NDArray, lengt
 def asperity_land(rough: Any, composite_modulus_pa: float, gap_inner_m: NDArray,
                   gap_outer_m: NDArray, width_m: float
                   ) -> tuple[NDArray, NDArray, NDArray]:
-    """Greenwood-Tripp load and moment of a land with a linear gap, exact (T17, T18).
+    """Greenwood-Tripp load and moment of a land with a linear gap, exact (T16, T17).
 
     ``W_a = int_0^L p_a(h(y)) dy``, ``M_a = int_0^L (y - L/2) p_a(h(y)) dy`` with
     ``p_a = K F_5/2(h/sigma)`` (eq. 39, :func:`tribology.contact.asperity_pressure_pa`).
