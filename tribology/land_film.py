@@ -337,16 +337,21 @@ def twisted_land_reaction(groove: Groove, gap_inner_m: ArrayLike, gap_outer_m: A
     else:
         dp = max(float(ambient_pressure_pa) - float(groove.cavitation_pressure_pa), 0.0)
     floor = 1e-3 * (roughness.sigma_m if roughness is not None else 1e-6)
-    sq = twisted_squeeze(np.maximum(h1, floor), np.maximum(h2, floor), v1, v2,
-                         viscosity_pa_s=viscosity_pa_s, width_m=groove.land_width_m,
-                         cavitation_dp_pa=dp)
-    d_gap = sq.d_gap * np.stack([h1 > floor, h2 > floor], axis=-1)[:, None, :]
     chi, dchi = flooded_fraction(0.5 * (h1 + h2), groove.flooded_gap_m, groove.flooded_band_m)
-    sq_w, sq_m = chi * sq.load_n_m, chi * sq.moment_n
+    # the squeeze film only where the land is (partly) flooded: a dry land costs nothing
+    wet = (chi > 0.0) | (dchi != 0.0)
+    w, m = np.zeros(h1.shape), np.zeros(h1.shape)
+    d_gap, d_rate = np.zeros((*h1.shape, 2, 2)), np.zeros((*h1.shape, 2, 2))
+    sq = twisted_squeeze(np.maximum(h1[wet], floor), np.maximum(h2[wet], floor), v1[wet],
+                         v2[wet], viscosity_pa_s=viscosity_pa_s,
+                         width_m=groove.land_width_m, cavitation_dp_pa=dp)
+    w[wet], m[wet], d_gap[wet], d_rate[wet] = sq.load_n_m, sq.moment_n, sq.d_gap, sq.d_rate
+    d_gap *= np.stack([h1 > floor, h2 > floor], axis=-1)[:, None, :]
+    sq_w, sq_m = chi * w, chi * m
     stiff = chi[:, None, None] * d_gap
-    stiff[:, 0, :] += 0.5 * (dchi * sq.load_n_m)[:, None]
-    stiff[:, 1, :] += 0.5 * (dchi * sq.moment_n)[:, None]
-    damp = chi[:, None, None] * sq.d_rate
+    stiff[:, 0, :] += 0.5 * (dchi * w)[:, None]
+    stiff[:, 1, :] += 0.5 * (dchi * m)[:, None]
+    damp = chi[:, None, None] * d_rate
     asp_w, asp_m = np.zeros(h1.shape), np.zeros(h1.shape)
     if groove.asperity == "greenwood-tripp" and roughness is not None:
         if composite_modulus_pa is None:
