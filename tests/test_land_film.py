@@ -402,6 +402,26 @@ def test_free_boundary_derivative_identity():
     np.testing.assert_allclose(dpda, grad[0, 0], rtol=1e-12)
 
 
+@pytest.mark.parametrize("dp", [0.0, 3e4])
+def test_cavitated_damping_is_reciprocal_and_dissipative(dp):
+    """Swift-Stieber is a minimum principle (min int h^3 p'^2/2 + 12 eta v p, p >= -dp), so
+    p = grad_v of its value / (12 eta) and dp(y)/dv(y') is symmetric: the damping in
+    (v_m, omega) stays symmetric on the cavitated branch, a check of T21."""
+    rng = np.random.default_rng(3)
+    n = 200
+    h1, h2 = rng.uniform(0.3e-6, 10e-6, n), rng.uniform(0.3e-6, 10e-6, n)
+    v1, v2 = rng.uniform(-3e-3, 3e-3, n), rng.uniform(-3e-3, 3e-3, n)
+    s = twisted_squeeze(h1, h2, v1, v2, viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
+    conv = np.array([[1.0, 1.0], [-0.5 * L, 0.5 * L]])       # rows: d(v1, v2)/d(v_m, omega)
+    c = np.einsum("nij,kj->nik", s.d_rate, conv)
+    live = (s.branch == 1) & (np.abs(c).max(axis=(1, 2)) > 0.0)
+    assert live.sum() > 50
+    scale = np.sqrt(np.abs(c[:, 0, 0] * c[:, 1, 1]))[live]
+    assert np.max(np.abs(c[live, 0, 1] - c[live, 1, 0]) / scale) < 1e-12
+    ev = np.linalg.eigvalsh(-0.5 * (c + c.transpose(0, 2, 1)))[live]
+    assert np.all(ev.min(axis=1) >= -1e-12 * np.abs(ev).max(axis=1))
+
+
 def _switch_point(fun, lo, hi):
     """Bisect the parameter where ``fun(x).branch`` changes, to 1e-14 relative."""
     b_lo = fun(lo).branch[0]
