@@ -437,15 +437,12 @@ def f52_polynomial_root() -> float:
 
 
 @cache
-def _table_f72() -> _LogTable:
+def _table_high(n: float) -> _LogTable:
+    """ln-F table of ``F_7/2`` (``n = 3.5``) or ``F_9/2`` (4.5), derivative ``-n F_(n-1)``."""
     lam = _table_grid()
-    return _LogTable(lam, f72_closed_form(lam), -3.5 * f52_closed_form(lam))
-
-
-@cache
-def _table_f92() -> _LogTable:
-    lam = _table_grid()
-    return _LogTable(lam, f92_closed_form(lam), -4.5 * f72_closed_form(lam))
+    f, lower = ((f72_closed_form, f52_closed_form) if n == 3.5
+                else (f92_closed_form, f72_closed_form))
+    return _LogTable(lam, f(lam), -n * lower(lam))
 
 
 def gt_f72_f92(lam: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -454,5 +451,5 @@ def gt_f72_f92(lam: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]
     The antiderivatives of ``F_5/2`` over a linear film (``int F_5/2 = -F_7/2/(7/2)``,
     ``int F_7/2 = -F_9/2/(9/2)``); closed forms below the table, 0 above it.
     """
-    return (_eval_table(_table_f72(), f72_closed_form, None, lam, False)[0],
-            _eval_table(_table_f92(), f92_closed_form, None, lam, False)[0])
+    return (_eval_table(_table_high(3.5), f72_closed_form, None, lam, False)[0],
+            _eval_table(_table_high(4.5), f92_closed_form, None, lam, False)[0])
