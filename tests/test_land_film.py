@@ -66,6 +66,41 @@ def test_gap_moments_match_high_precision_across_the_switch():
     assert np.array_equal(k0.ravel(), [2.0, 0.0, 2.0 / 3.0, 0.0, 0.4])
 
 
+def _decimal_covariances(e: float) -> tuple[list[float], list[float]]:
+    """``S_ab`` (T13) and ``dS_ab/de`` from 90-digit decimal central moments."""
+    getcontext().prec = 90
+    d = Decimal(e)
+    lo, hi = 1 - d, 1 + d
+
+    def moment(power, n):
+        acc = Decimal(0)
+        for j in range(n + 1):
+            q = j - power + 1
+            part = (hi / lo).ln() if q == 0 else (hi**q - lo**q) / q
+            acc += math.comb(n, j) * (-1) ** (n - j) * part
+        return acc / d ** (n + 1)
+
+    k = [moment(3, n) for n in range(5)]
+    dk = [-3 * moment(4, n + 1) for n in range(5)]
+    s, ds = [], []
+    for a, b in ((1, 1), (1, 2), (2, 2)):
+        s.append(float(k[a + b] - k[a] * k[b] / k[0]))
+        ds.append(float(dk[a + b] - (dk[a] * k[b] + k[a] * dk[b]) / k[0]
+                        + k[a] * k[b] * dk[0] / k[0] ** 2))
+    return s, ds
+
+
+def test_covariances_match_high_precision_up_to_the_thin_edge():
+    from tribology.land_film import THIN_EDGE_THRESHOLD, _covariances
+
+    e = np.concatenate([np.geomspace(1e-5, 0.5, 6), 1.0 - np.geomspace(0.4, 1e-6, 14)])
+    e = np.concatenate([e, -e, THIN_EDGE_THRESHOLD * (1.0 + np.array([-1e-15, 1e-15]))])
+    s, ds = _covariances(e)
+    ref = [_decimal_covariances(float(x)) for x in e]
+    assert np.max(np.abs(s / np.array([r[0] for r in ref]).T - 1.0)) < 5e-14
+    assert np.max(np.abs(ds / np.array([r[1] for r in ref]).T - 1.0)) < 6e-14
+
+
 def _gt_reference(n: float, lam: float) -> float:
     """``F_n`` by adaptive quadrature of its defining integral, split at the peak."""
     def f(t):
@@ -165,17 +200,16 @@ def _fd_jacobian(fun, x, rel=1e-6):
     return np.array(cols).T      # (2 outputs, 4 inputs)
 
 
-# (gaps, rates; relative FD step): the last has its inner edge below the squeeze floor
-# (e = 0.9994 there, where the film's value carries ~1e-11 of rounding: a larger step)
-FULL_CASES = [((2e-6, 7e-6, -1e-3, -3e-3), 1e-6), ((0.6e-6, 9.6e-6, -2e-3, -1e-4), 1e-6),
-              ((4e-6, 4.0000001e-6, -1e-3, -1e-3), 1e-6), ((9.9e-6, 9.8e-6, -3e-3, -1e-3), 1e-6),
-              ((0.2e-6, 0.9e-6, -1e-4, -5e-4), 1e-6), ((-0.1e-6, 1.5e-6, -1e-3, -2e-3), 1e-4),
+# the sixth has its inner edge below the squeeze floor (e = 0.9994 there)
+FULL_CASES = [(2e-6, 7e-6, -1e-3, -3e-3), (0.6e-6, 9.6e-6, -2e-3, -1e-4),
+              (4e-6, 4.0000001e-6, -1e-3, -1e-3), (9.9e-6, 9.8e-6, -3e-3, -1e-3),
+              (0.2e-6, 0.9e-6, -1e-4, -5e-4), (-0.1e-6, 1.5e-6, -1e-3, -2e-3),
               # cavitated (one edge opening), in the flooded band and in asperity contact
-              ((9.5e-6, 10.3e-6, -1e-3, 2e-3), 1e-6), ((0.4e-6, 2.5e-6, -1e-3, 3e-3), 1e-6)]
+              (9.5e-6, 10.3e-6, -1e-3, 2e-3), (0.4e-6, 2.5e-6, -1e-3, 3e-3)]
 
 
-@pytest.mark.parametrize("case, rel", FULL_CASES)
-def test_jacobians_against_central_differences(case, rel):
+@pytest.mark.parametrize("case", FULL_CASES)
+def test_jacobians_against_central_differences(case):
     g = Groove()
 
     def fun(x):
@@ -184,7 +218,7 @@ def test_jacobians_against_central_differences(case, rel):
 
     r = twisted_land_reaction(g, *case, **KW)
     jac = np.concatenate([r.stiffness[0], r.damping[0]], axis=1)
-    fd = _fd_jacobian(fun, case, rel)
+    fd = _fd_jacobian(fun, case)
     scale = np.abs(jac).max(axis=1, keepdims=True)
     assert np.max(np.abs(jac - fd) / scale) < 1e-6
 

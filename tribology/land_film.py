@@ -105,17 +105,79 @@ def _edges_to_centre(h1: NDArray, h2: NDArray) -> tuple[NDArray, NDArray, NDArra
     return 0.5 * s, (h2 - h1) / s, -2.0 * h2 / (s * s), 2.0 * h1 / (s * s)
 
 
+#: ``|e|`` from which the covariances are taken about the thin edge (T13a).
+THIN_EDGE_THRESHOLD = 0.9
+
+
 def _covariances(e: NDArray) -> tuple[NDArray, NDArray]:
-    """``(S11, S12, S22)`` and their ``e``-derivatives (T13), shape ``(3,) + e.shape``."""
-    k = gap_moments(e, 3, 5)
-    dk = -3.0 * gap_moments(e, 4, 6)[1:]          # dK_n/de = -3 K_(n+1)^(4)
+    """``(S11, S12, S22)`` and their ``e``-derivatives (T13), shape ``(3,) + e.shape``.
+
+    From the central moments for ``|e| <`` :data:`THIN_EDGE_THRESHOLD`; beyond, where the
+    weight crowds into the thin edge and ``K_(a+b) - K_a K_b/K_0`` would lose
+    ``eps/(1 - |e|)^2``, from the moments about that edge (:func:`_thin_edge_covariances`).
+    """
+    e = np.asarray(e, dtype=float)
+    thin = np.abs(e) >= THIN_EDGE_THRESHOLD
+    el = np.where(thin, 0.0, e)
+    k = gap_moments(el, 3, 5)
+    dk = -3.0 * gap_moments(el, 4, 6)[1:]          # dK_n/de = -3 K_(n+1)^(4)
     k0, dk0 = k[0], dk[0]
     s, ds = [], []
     for a, b in ((1, 1), (1, 2), (2, 2)):
         s.append(k[a + b] - k[a] * k[b] / k0)
         ds.append(dk[a + b] - (dk[a] * k[b] + k[a] * dk[b]) / k0
                   + k[a] * k[b] * dk0 / (k0 * k0))
-    return np.stack(s), np.stack(ds)
+    s, ds = np.stack(s), np.stack(ds)
+    if np.any(thin):
+        s[:, thin], ds[:, thin] = _thin_edge_covariances(e[thin])
+    return s, ds
+
+
+def _edge_moments(lo: NDArray, hi: NDArray, power: int) -> NDArray:
+    """``N_j = int_0^(hi-lo) t^j (lo + t)^-power dt``, ``j = 0..4``, about the thin end.
+
+    Binomial in ``u = lo + t``: ``sum_k C(j,k) (-lo)^(j-k) int_lo^hi u^(k-power) du``;
+    every term is O(1) relative to the result as ``lo -> 0`` (no cancellation there).
+    """
+    ints = [np.log(hi / lo) if k - power + 1 == 0
+            else (hi ** (k - power + 1) - lo ** (k - power + 1)) / (k - power + 1)
+            for k in range(5)]
+    return np.stack([sum(math.comb(j, k) * (-lo) ** (j - k) * ints[k] for k in range(j + 1))
+                     for j in range(5)])
+
+
+def _thin_edge_covariances(e: NDArray) -> tuple[NDArray, NDArray]:
+    """(T13a): ``S`` from the moments ``N_j`` of ``t = e (1 + s)`` about the thin edge.
+
+    For ``e > 0`` (``e < 0`` by the mirror ``s -> -s``: ``S12`` changes sign) with
+    ``c_jk = N_(j+k) - N_j N_k / N_0``: ``S11 = c11/e^3``,
+    ``S12 = c12/e^4 - 2 c11/e^3``, ``S22 = c22/e^5 - 4 c12/e^4 + 4 c11/e^3``;
+    ``dN_j/de = 2 (2e)^j/(1+e)^3 + 3 int t^j (lo + t)^-4 dt``.
+    """
+    sign = np.sign(e)
+    a = np.abs(e)
+    lo, hi = 1.0 - a, 1.0 + a
+    n3 = _edge_moments(lo, hi, 3)
+    dn = (2.0 * (2.0 * a) ** np.arange(5)[:, None] / hi**3
+          + 3.0 * _edge_moments(lo, hi, 4))
+    n0, dn0 = n3[0], dn[0]
+
+    def cov(j, k):
+        c = n3[j + k] - n3[j] * n3[k] / n0
+        dc = dn[j + k] - (dn[j] * n3[k] + n3[j] * dn[k]) / n0 + n3[j] * n3[k] * dn0 / n0**2
+        return c, dc
+
+    (c11, d11), (c12, d12), (c22, d22) = cov(1, 1), cov(1, 2), cov(2, 2)
+    s11 = c11 / a**3
+    s12 = c12 / a**4 - 2.0 * c11 / a**3
+    s22 = c22 / a**5 - 4.0 * c12 / a**4 + 4.0 * c11 / a**3
+    ds11 = d11 / a**3 - 3.0 * c11 / a**4
+    ds12 = d12 / a**4 - 4.0 * c12 / a**5 - 2.0 * d11 / a**3 + 6.0 * c11 / a**4
+    ds22 = (d22 / a**5 - 5.0 * c22 / a**6 - 4.0 * d12 / a**4 + 16.0 * c12 / a**5
+            + 4.0 * d11 / a**3 - 12.0 * c11 / a**4)
+    # mirror: S11, S22 even in e, S12 odd; derivatives the other way round
+    return (np.stack([s11, sign * s12, s22]),
+            np.stack([sign * ds11, ds12, sign * ds22]))
 
 
 def full_film(h1: NDArray, h2: NDArray, v1: NDArray, v2: NDArray, eta: float,
