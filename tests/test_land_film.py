@@ -22,6 +22,7 @@ from tribology.contact import (
     f52_closed_form,
     f72_closed_form,
     f92_closed_form,
+    gt_f72_f92,
 )
 from tribology.groove import Groove, land_reaction
 from tribology.land_film import (
@@ -65,6 +66,41 @@ def test_gap_moments_match_high_precision_across_the_switch():
     assert np.array_equal(k0.ravel(), [2.0, 0.0, 2.0 / 3.0, 0.0, 0.4])
 
 
+def _decimal_covariances(e: float) -> tuple[list[float], list[float]]:
+    """``S_ab`` (T13) and ``dS_ab/de`` from 90-digit decimal central moments."""
+    getcontext().prec = 90
+    d = Decimal(e)
+    lo, hi = 1 - d, 1 + d
+
+    def moment(power, n):
+        acc = Decimal(0)
+        for j in range(n + 1):
+            q = j - power + 1
+            part = (hi / lo).ln() if q == 0 else (hi**q - lo**q) / q
+            acc += math.comb(n, j) * (-1) ** (n - j) * part
+        return acc / d ** (n + 1)
+
+    k = [moment(3, n) for n in range(5)]
+    dk = [-3 * moment(4, n + 1) for n in range(5)]
+    s, ds = [], []
+    for a, b in ((1, 1), (1, 2), (2, 2)):
+        s.append(float(k[a + b] - k[a] * k[b] / k[0]))
+        ds.append(float(dk[a + b] - (dk[a] * k[b] + k[a] * dk[b]) / k[0]
+                        + k[a] * k[b] * dk[0] / k[0] ** 2))
+    return s, ds
+
+
+def test_covariances_match_high_precision_up_to_the_thin_edge():
+    from tribology.land_film import THIN_EDGE_THRESHOLD, _covariances
+
+    e = np.concatenate([np.geomspace(1e-5, 0.5, 6), 1.0 - np.geomspace(0.4, 1e-6, 14)])
+    e = np.concatenate([e, -e, THIN_EDGE_THRESHOLD * (1.0 + np.array([-1e-15, 1e-15]))])
+    s, ds = _covariances(e)
+    ref = [_decimal_covariances(float(x)) for x in e]
+    assert np.max(np.abs(s / np.array([r[0] for r in ref]).T - 1.0)) < 5e-14
+    assert np.max(np.abs(ds / np.array([r[1] for r in ref]).T - 1.0)) < 6e-14
+
+
 def _gt_reference(n: float, lam: float) -> float:
     """``F_n`` by adaptive quadrature of its defining integral, split at the peak."""
     def f(t):
@@ -81,6 +117,11 @@ def test_f72_f92_closed_forms_and_their_derivative_identities():
     for n, fn in ((3.5, f72_closed_form), (4.5, f92_closed_form)):
         ref = np.array([_gt_reference(n, x) for x in lam])
         assert np.max(np.abs(fn(lam) / ref - 1.0)) < 2e-10
+    # the ln-F tables the asperity integral uses, off their grid
+    off = np.linspace(-3.99, 11.99, 4001) + 0.0012345
+    f7, f9 = gt_f72_f92(off)
+    assert np.max(np.abs(f7 / f72_closed_form(off) - 1.0)) < 1e-11
+    assert np.max(np.abs(f9 / f92_closed_form(off) - 1.0)) < 1e-11
     # d F_n / d lam = -n F_(n-1), by a central difference of the closed forms
     x, d = np.linspace(-3.0, 6.0, 19), 1e-5
     for n, fn, lower in ((3.5, f72_closed_form, f52_closed_form),
@@ -159,15 +200,16 @@ def _fd_jacobian(fun, x, rel=1e-6):
     return np.array(cols).T      # (2 outputs, 4 inputs)
 
 
-# (gaps, rates; relative FD step): the last has its inner edge below the squeeze floor
-# (e = 0.9994 there, where the film's value carries ~1e-11 of rounding: a larger step)
-FULL_CASES = [((2e-6, 7e-6, -1e-3, -3e-3), 1e-6), ((0.6e-6, 9.6e-6, -2e-3, -1e-4), 1e-6),
-              ((4e-6, 4.0000001e-6, -1e-3, -1e-3), 1e-6), ((9.9e-6, 9.8e-6, -3e-3, -1e-3), 1e-6),
-              ((0.2e-6, 0.9e-6, -1e-4, -5e-4), 1e-6), ((-0.1e-6, 1.5e-6, -1e-3, -2e-3), 1e-4)]
+# the sixth has its inner edge below the squeeze floor (e = 0.9994 there)
+FULL_CASES = [(2e-6, 7e-6, -1e-3, -3e-3), (0.6e-6, 9.6e-6, -2e-3, -1e-4),
+              (4e-6, 4.0000001e-6, -1e-3, -1e-3), (9.9e-6, 9.8e-6, -3e-3, -1e-3),
+              (0.2e-6, 0.9e-6, -1e-4, -5e-4), (-0.1e-6, 1.5e-6, -1e-3, -2e-3),
+              # cavitated (one edge opening), in the flooded band and in asperity contact
+              (9.5e-6, 10.3e-6, -1e-3, 2e-3), (0.4e-6, 2.5e-6, -1e-3, 3e-3)]
 
 
-@pytest.mark.parametrize("case, rel", FULL_CASES)
-def test_jacobians_against_central_differences(case, rel):
+@pytest.mark.parametrize("case", FULL_CASES)
+def test_jacobians_against_central_differences(case):
     g = Groove()
 
     def fun(x):
@@ -176,9 +218,21 @@ def test_jacobians_against_central_differences(case, rel):
 
     r = twisted_land_reaction(g, *case, **KW)
     jac = np.concatenate([r.stiffness[0], r.damping[0]], axis=1)
-    fd = _fd_jacobian(fun, case, rel)
+    fd = _fd_jacobian(fun, case)
     scale = np.abs(jac).max(axis=1, keepdims=True)
     assert np.max(np.abs(jac - fd) / scale) < 1e-6
+
+
+def test_pure_rotation_of_a_parallel_land():
+    h, vt = 5e-6, 1e-3          # inner edge closing, outer opening at the same speed
+    full = twisted_squeeze(h, h, -vt, vt, viscosity_pa_s=ETA, width_m=L,
+                           cavitation_dp_pa=math.inf)
+    assert full.load_n_m[0] == 0.0
+    assert full.moment_n[0] == pytest.approx(-ETA * L**4 * vt / (30 * h**3), rel=1e-14)
+    cav = twisted_squeeze(h, h, -vt, vt, viscosity_pa_s=ETA, width_m=L)
+    # no tension: the opening half cavitates, the closing half pushes the ring away
+    assert cav.branch[0] == 1 and cav.load_n_m[0] > 0.0 and cav.moment_n[0] < 0.0
+    assert L / 2 < cav.inner_boundary_m[0] < L and cav.outer_boundary_m[0] == L
 
 
 def test_full_film_damping_is_reciprocal_and_dissipative():
@@ -238,7 +292,7 @@ def test_asperity_continuous_across_the_closed_form_switch():
     h1 = np.full(2, 0.4e-6)
     h2 = h1 + s * (1.0 + np.array([-1e-12, 1e-12]))
     w, m, jac = asperity_land(ROUGH, E_PRIME, h1, h2, L)
-    assert abs(w[1] / w[0] - 1.0) < 1e-9 and abs(m[1] / m[0] - 1.0) < 1e-9
+    assert abs(w[1] / w[0] - 1.0) < 1e-10 and abs(m[1] / m[0] - 1.0) < 1e-10
     assert np.max(np.abs(jac[1] / jac[0] - 1.0)) < 1e-8
 
 
@@ -382,6 +436,26 @@ def test_free_boundary_derivative_identity():
     np.testing.assert_allclose(dpda, grad[0, 0], rtol=1e-12)
 
 
+@pytest.mark.parametrize("dp", [0.0, 3e4])
+def test_cavitated_damping_is_reciprocal_and_dissipative(dp):
+    """Swift-Stieber is a minimum principle (min int h^3 p'^2/2 + 12 eta v p, p >= -dp), so
+    p = grad_v of its value / (12 eta) and dp(y)/dv(y') is symmetric: the damping in
+    (v_m, omega) stays symmetric on the cavitated branch, a check of T21."""
+    rng = np.random.default_rng(3)
+    n = 200
+    h1, h2 = rng.uniform(0.3e-6, 10e-6, n), rng.uniform(0.3e-6, 10e-6, n)
+    v1, v2 = rng.uniform(-3e-3, 3e-3, n), rng.uniform(-3e-3, 3e-3, n)
+    s = twisted_squeeze(h1, h2, v1, v2, viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
+    conv = np.array([[1.0, 1.0], [-0.5 * L, 0.5 * L]])       # rows: d(v1, v2)/d(v_m, omega)
+    c = np.einsum("nij,kj->nik", s.d_rate, conv)
+    live = (s.branch == 1) & (np.abs(c).max(axis=(1, 2)) > 0.0)
+    assert live.sum() > 50
+    scale = np.sqrt(np.abs(c[:, 0, 0] * c[:, 1, 1]))[live]
+    assert np.max(np.abs(c[live, 0, 1] - c[live, 1, 0]) / scale) < 1e-12
+    ev = np.linalg.eigvalsh(-0.5 * (c + c.transpose(0, 2, 1)))[live]
+    assert np.all(ev.min(axis=1) >= -1e-12 * np.abs(ev).max(axis=1))
+
+
 def _switch_point(fun, lo, hi):
     """Bisect the parameter where ``fun(x).branch`` changes, to 1e-14 relative."""
     b_lo = fun(lo).branch[0]
@@ -418,3 +492,19 @@ def test_continuous_as_an_edge_starts_to_open():
                             viscosity_pa_s=ETA, width_m=L, cavitation_dp_pa=dp)
         assert abs(s.load_n_m[1] / s.load_n_m[0] - 1.0) < 1e-9
         assert abs(s.moment_n[1] / s.moment_n[0] - 1.0) < 1e-9
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("p_cav", [None, P_AMB - 5e4])
+def test_wild_iterates_stay_finite(p_cav):
+    """Gaps through the land and rates over 9 decades (a Newton iterate's worst): finite."""
+    rng = np.random.default_rng(11)
+    n = 2000
+    h1, h2 = rng.uniform(-10e-6, 50e-6, n), rng.uniform(-10e-6, 50e-6, n)
+    v1 = rng.choice([-1.0, 1.0], n) * 10.0 ** rng.uniform(-9, 0, n)
+    v2 = rng.choice([-1.0, 1.0], n) * 10.0 ** rng.uniform(-9, 0, n)
+    v1[:50], v2[25:75] = 0.0, 0.0
+    h2[100:200], v2[150:200] = h1[100:200], v1[150:200]
+    r = twisted_land_reaction(Groove(cavitation_pressure_pa=p_cav), h1, h2, v1, v2, **KW)
+    for field in r:
+        assert np.all(np.isfinite(field))

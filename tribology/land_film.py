@@ -12,14 +12,14 @@ isoviscous, gauge pressure 0 at both edges:
 
 Full film in closed form through the central moments ``K_n = int_-1^1 s^n (1 + e s)^-3 ds``
 of the gap weight (:func:`tribology.tilted_pad.gap_moments`; ``h = h_m (1 + e s)``,
-``s = 2y/L - 1``, ``dh/dt = v_m + v_t s``), docs/twist_kernels.md s.4, eqs. T10-T16:
+``s = 2y/L - 1``, ``dh/dt = v_m + v_t s``), docs/twist_kernels.md s.4, eqs. T10-T21:
 
     W = -(3 eta L^3 / (2 h_m^3)) (v_m S11 + v_t S12 / 2)                        (T14)
     M = -(3 eta L^4 / (8 h_m^3)) (v_m S12 + v_t S22 / 2)                        (T15)
 
 with ``S_ab = K_(a+b) - K_a K_b / K_0`` (the weight's covariances; no cancellation as
 ``h1 -> h2``). ``M`` is the moment about the land's mid-width, ``int (y - L/2) p dy``.
-Cavitation (``p >= -dp_cav``) with Swift-Stieber free boundaries is in
+Cavitation (``p >= -dp_cav``, T18) with Swift-Stieber free boundaries (T19-T21) is in
 :mod:`tribology._land_cavity`; asperity contact integrates the Greenwood-Tripp pressure of
 ``h(y)`` over the land exactly (:func:`asperity_land`), the flooded switch takes the mean
 gap. All per unit circumferential length, force + away from the land (as
@@ -35,14 +35,28 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from analytic.errors import InputError
-from tribology.groove import Groove, flooded_fraction
+from tribology._land_cavity import cavitated
+from tribology.contact import (
+    TABLE_LAMBDA_MAX,
+    asperity_pressure_and_derivative,
+    asperity_pressure_coefficient_pa,
+    f52_polynomial_root,
+    gt_f52,
+    gt_f72_f92,
+)
+from tribology.groove import (
+    Groove,
+    _check_dp,  # one wording of the argument checks
+    flooded_fraction,
+)
+from tribology.tilted_pad import _positive_scalar as _positive
 from tribology.tilted_pad import gap_moments
 
 #: Gauss-Legendre pairs ``(+s, -s)`` of the asperity integral's quadrature branch.
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(16)
 _GL_S = _GL_NODES[_GL_NODES > 0.0]
 _GL_W = _GL_WEIGHTS[_GL_NODES > 0.0]
-#: ``|lambda2 - lambda1|`` below which the asperity integral uses the quadrature (T18).
+#: ``|lambda2 - lambda1|`` below which the asperity integral uses the quadrature (T17).
 ASPERITY_CLOSED_FORM_MIN_SPAN = 1.0
 
 
@@ -66,7 +80,7 @@ class TwistedLandReaction(NamedTuple):
 
 
 class TwistedSqueeze(NamedTuple):
-    """Squeeze film of a linear gap and rate (T10-T17) with its exact Jacobians.
+    """Squeeze film of a linear gap and rate (T10-T21) with its exact Jacobians.
 
     ``load_n_m`` and ``moment_n`` (about mid-width), shape ``(n,)``; ``d_gap`` and
     ``d_rate`` shape ``(n, 2, 2)`` as :class:`TwistedLandReaction`; ``branch``: 0 full
@@ -85,30 +99,85 @@ class TwistedSqueeze(NamedTuple):
     boundary_error_m: NDArray[np.float64]
 
 
-def _positive(name: str, value: float) -> float:
-    v = float(value)
-    if not (math.isfinite(v) and v > 0.0):
-        raise InputError(name, value, "> 0 (finite)")
-    return v
-
-
 def _edges_to_centre(h1: NDArray, h2: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """``h_m, e`` and ``de/dh1, de/dh2`` of the edge gaps (``dh_m/dh_i = 1/2``)."""
     s = h1 + h2
     return 0.5 * s, (h2 - h1) / s, -2.0 * h2 / (s * s), 2.0 * h1 / (s * s)
 
 
+#: ``|e|`` from which the covariances are taken about the thin edge (T13a).
+THIN_EDGE_THRESHOLD = 0.9
+
+
 def _covariances(e: NDArray) -> tuple[NDArray, NDArray]:
-    """``(S11, S12, S22)`` and their ``e``-derivatives (T13), shape ``(3,) + e.shape``."""
-    k = gap_moments(e, 3, 5)
-    dk = -3.0 * gap_moments(e, 4, 6)[1:]          # dK_n/de = -3 K_(n+1)^(4)
+    """``(S11, S12, S22)`` and their ``e``-derivatives (T13), shape ``(3,) + e.shape``.
+
+    From the central moments for ``|e| <`` :data:`THIN_EDGE_THRESHOLD`; beyond, where the
+    weight crowds into the thin edge and ``K_(a+b) - K_a K_b/K_0`` would lose
+    ``eps/(1 - |e|)^2``, from the moments about that edge (:func:`_thin_edge_covariances`).
+    """
+    e = np.asarray(e, dtype=float)
+    thin = np.abs(e) >= THIN_EDGE_THRESHOLD
+    el = np.where(thin, 0.0, e)
+    k = gap_moments(el, 3, 5)
+    dk = -3.0 * gap_moments(el, 4, 6)[1:]          # dK_n/de = -3 K_(n+1)^(4)
     k0, dk0 = k[0], dk[0]
     s, ds = [], []
     for a, b in ((1, 1), (1, 2), (2, 2)):
         s.append(k[a + b] - k[a] * k[b] / k0)
         ds.append(dk[a + b] - (dk[a] * k[b] + k[a] * dk[b]) / k0
                   + k[a] * k[b] * dk0 / (k0 * k0))
-    return np.stack(s), np.stack(ds)
+    s, ds = np.stack(s), np.stack(ds)
+    if np.any(thin):
+        s[:, thin], ds[:, thin] = _thin_edge_covariances(e[thin])
+    return s, ds
+
+
+def _edge_moments(lo: NDArray, hi: NDArray, power: int) -> NDArray:
+    """``N_j = int_0^(hi-lo) t^j (lo + t)^-power dt``, ``j = 0..4``, about the thin end.
+
+    Binomial in ``u = lo + t``: ``sum_k C(j,k) (-lo)^(j-k) int_lo^hi u^(k-power) du``;
+    every term is O(1) relative to the result as ``lo -> 0`` (no cancellation there).
+    """
+    ints = [np.log(hi / lo) if k - power + 1 == 0
+            else (hi ** (k - power + 1) - lo ** (k - power + 1)) / (k - power + 1)
+            for k in range(5)]
+    return np.stack([sum(math.comb(j, k) * (-lo) ** (j - k) * ints[k] for k in range(j + 1))
+                     for j in range(5)])
+
+
+def _thin_edge_covariances(e: NDArray) -> tuple[NDArray, NDArray]:
+    """(T13a): ``S`` from the moments ``N_j`` of ``t = e (1 + s)`` about the thin edge.
+
+    For ``e > 0`` (``e < 0`` by the mirror ``s -> -s``: ``S12`` changes sign) with
+    ``c_jk = N_(j+k) - N_j N_k / N_0``: ``S11 = c11/e^3``,
+    ``S12 = c12/e^4 - 2 c11/e^3``, ``S22 = c22/e^5 - 4 c12/e^4 + 4 c11/e^3``;
+    ``dN_j/de = 2 (2e)^j/(1+e)^3 + 3 int t^j (lo + t)^-4 dt``.
+    """
+    sign = np.sign(e)
+    a = np.abs(e)
+    lo, hi = 1.0 - a, 1.0 + a
+    n3 = _edge_moments(lo, hi, 3)
+    dn = (2.0 * (2.0 * a) ** np.arange(5)[:, None] / hi**3
+          + 3.0 * _edge_moments(lo, hi, 4))
+    n0, dn0 = n3[0], dn[0]
+
+    def cov(j, k):
+        c = n3[j + k] - n3[j] * n3[k] / n0
+        dc = dn[j + k] - (dn[j] * n3[k] + n3[j] * dn[k]) / n0 + n3[j] * n3[k] * dn0 / n0**2
+        return c, dc
+
+    (c11, d11), (c12, d12), (c22, d22) = cov(1, 1), cov(1, 2), cov(2, 2)
+    s11 = c11 / a**3
+    s12 = c12 / a**4 - 2.0 * c11 / a**3
+    s22 = c22 / a**5 - 4.0 * c12 / a**4 + 4.0 * c11 / a**3
+    ds11 = d11 / a**3 - 3.0 * c11 / a**4
+    ds12 = d12 / a**4 - 4.0 * c12 / a**5 - 2.0 * d11 / a**3 + 6.0 * c11 / a**4
+    ds22 = (d22 / a**5 - 5.0 * c22 / a**6 - 4.0 * d12 / a**4 + 16.0 * c12 / a**5
+            + 4.0 * d11 / a**3 - 12.0 * c11 / a**4)
+    # mirror: S11, S22 even in e, S12 odd; derivatives the other way round
+    return (np.stack([s11, sign * s12, s22]),
+            np.stack([sign * ds11, ds12, sign * ds22]))
 
 
 def full_film(h1: NDArray, h2: NDArray, v1: NDArray, v2: NDArray, eta: float,
@@ -138,17 +207,10 @@ def full_film(h1: NDArray, h2: NDArray, v1: NDArray, v2: NDArray, eta: float,
     return load, moment, d_gap, d_rate
 
 
-def _check_dp(dp: float) -> float:
-    v = float(dp)
-    if math.isnan(v) or v < 0.0:
-        raise InputError("cavitation_dp_pa", dp, ">= 0 (ambient minus cavitation pressure)")
-    return v
-
-
 def twisted_squeeze(gap_inner_m: ArrayLike, gap_outer_m: ArrayLike, rate_inner_m_s: ArrayLike,
                     rate_outer_m_s: ArrayLike, *, viscosity_pa_s: float, width_m: float,
                     cavitation_dp_pa: float = 0.0) -> TwistedSqueeze:
-    """Squeeze film of a land with linear gap and rate, cavitated at ``-dp_cav`` (T10-T17).
+    """Squeeze film of a land with linear gap and rate, cavitated at ``-dp_cav`` (T10-T21).
 
     Parameters
     ----------
@@ -166,8 +228,6 @@ def twisted_squeeze(gap_inner_m: ArrayLike, gap_outer_m: ArrayLike, rate_inner_m
     -------
     TwistedSqueeze
     """
-    from tribology._land_cavity import cavitated
-
     eta = _positive("viscosity_pa_s", viscosity_pa_s)
     length = _positive("width_m", width_m)
     dp = _check_dp(cavitation_dp_pa)
@@ -193,13 +253,11 @@ def twisted_squeeze(gap_inner_m: ArrayLike, gap_outer_m: ArrayLike, rate_inner_m
 # --- asperity contact over the land ------------------------------------------------------
 def _asperity_quadrature(rough: Any, modulus: float, h1: NDArray, h2: NDArray, length: float
                          ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Gauss-Legendre (16 nodes in symmetric pairs) of ``p_a(h(y))`` over the land (T18).
+    """Gauss-Legendre (16 nodes in symmetric pairs) of ``p_a(h(y))`` over the land (T17).
 
     For the polynomial ``F_5/2`` (eq. 40, clamped at its root ``r``) the rule runs over
     the part of the land where ``lambda < r`` only, so it is exact (degree <= 6).
     """
-    from tribology.contact import asperity_pressure_and_derivative, f52_polynomial_root
-
     lo, hi = np.full(h1.shape, -1.0), np.full(h1.shape, 1.0)
     if rough.f52_method == "polynomial":
         # h(s) = hc + half s stays below the root's gap on [lo, hi]
@@ -211,45 +269,41 @@ def _asperity_quadrature(rough: Any, modulus: float, h1: NDArray, h2: NDArray, l
         hi = np.where(half > 0.0, s_root, np.where(half == 0.0, flat, 1.0))
         lo = np.where(half < 0.0, s_root, -1.0)
     mid, rad = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    area = np.zeros((4, *h1.shape))             # A, B, dA/dh1, dA/dh2 (B's below)
-    dmom = np.zeros((2, *h1.shape))
-    for sgn in (1.0, -1.0):
-        s = mid[None, :] + sgn * rad[None, :] * _GL_S[:, None]
-        w = _GL_W[:, None] * rad[None, :]
-        h = 0.5 * (1.0 - s) * h1 + 0.5 * (1.0 + s) * h2
-        p, dpdh = asperity_pressure_and_derivative(rough, modulus, h)
-        area[0] += np.sum(w * p, axis=0)
-        area[1] += np.sum(w * s * p, axis=0)
-        area[2] += np.sum(w * dpdh * 0.5 * (1.0 - s), axis=0)
-        area[3] += np.sum(w * dpdh * 0.5 * (1.0 + s), axis=0)
-        dmom[0] += np.sum(w * s * dpdh * 0.5 * (1.0 - s), axis=0)
-        dmom[1] += np.sum(w * s * dpdh * 0.5 * (1.0 + s), axis=0)
+    # all nodes at once: rows (+s_k, -s_k) pairs, so the sums below are symmetric
+    s = mid[None, :] + np.concatenate([_GL_S, -_GL_S])[:, None] * rad[None, :]
+    w = np.concatenate([_GL_W, _GL_W])[:, None] * rad[None, :]
+    p, dpdh = asperity_pressure_and_derivative(rough, modulus, 0.5 * (1.0 - s) * h1
+                                               + 0.5 * (1.0 + s) * h2)
+    npair = _GL_S.size
+
+    def pair_sum(x):         # sum over the (+s, -s) pairs, the pairs added first
+        return np.sum(x[:npair] + x[npair:], axis=0)
+
+    wl, wr = w * 0.5 * (1.0 - s), w * 0.5 * (1.0 + s)
+    area = (pair_sum(w * p), pair_sum(w * s * p), pair_sum(wl * dpdh), pair_sum(wr * dpdh))
+    dmom = np.stack([pair_sum(wl * s * dpdh), pair_sum(wr * s * dpdh)])
     # boundary terms of a moving limit vanish: the clamped polynomial is 0 at its root
     return (0.5 * length * area[0], 0.25 * length**2 * area[1],
-            0.5 * length * area[2:], 0.25 * length**2 * dmom)
+            0.5 * length * np.stack(area[2:]), 0.25 * length**2 * dmom)
 
 
 def _asperity_closed(rough: Any, modulus: float, h1: NDArray, h2: NDArray, length: float
                      ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Exact integral of ``K F_5/2(lambda(y))`` through ``F_7/2``, ``F_9/2`` (T17).
+    """Exact integral of ``K F_5/2(lambda(y))`` through ``F_7/2``, ``F_9/2`` (T16).
+
+    The three from the ln-F tables of :mod:`tribology.contact` (< 1.2e-11 relative).
 
     ``Phi_7 = (2/7) F_7/2``, ``Phi_9 = (4/63) F_9/2`` (``Phi_7' = -F_5/2``,
     ``Phi_9' = -Phi_7``); ``A = int_-1^1 F_5/2 ds = 2 (Phi_7(l1) - Phi_7(l2)) / D`` and
     ``B = int s F_5/2 ds = 4 [-(D/2)(Phi_7(l1) + Phi_7(l2)) + Phi_9(l1) - Phi_9(l2)] / D^2``
     with ``D = l2 - l1`` (used for ``|D| >=`` :data:`ASPERITY_CLOSED_FORM_MIN_SPAN`).
     """
-    from tribology.contact import (
-        asperity_pressure_coefficient_pa,
-        f52_closed_form,
-        f72_closed_form,
-        f92_closed_form,
-    )
-
     k = asperity_pressure_coefficient_pa(rough, modulus)
     sigma = rough.sigma_m
     l1, l2 = h1 / sigma, h2 / sigma
     lam = np.concatenate([l1, l2])
-    f5, f7, f9 = f52_closed_form(lam), f72_closed_form(lam), f92_closed_form(lam)
+    f5 = gt_f52(lam)
+    f7, f9 = gt_f72_f92(lam)
     n = l1.size
     f5a, f5b = f5[:n], f5[n:]
     p7a, p7b = (2.0 / 7.0) * f7[:n], (2.0 / 7.0) * f7[n:]
@@ -269,7 +323,7 @@ def _asperity_closed(rough: Any, modulus: float, h1: NDArray, h2: NDArray, lengt
 def asperity_land(rough: Any, composite_modulus_pa: float, gap_inner_m: NDArray,
                   gap_outer_m: NDArray, width_m: float
                   ) -> tuple[NDArray, NDArray, NDArray]:
-    """Greenwood-Tripp load and moment of a land with a linear gap, exact (T17, T18).
+    """Greenwood-Tripp load and moment of a land with a linear gap, exact (T16, T17).
 
     ``W_a = int_0^L p_a(h(y)) dy``, ``M_a = int_0^L (y - L/2) p_a(h(y)) dy`` with
     ``p_a = K F_5/2(h/sigma)`` (eq. 39, :func:`tribology.contact.asperity_pressure_pa`).
@@ -289,7 +343,11 @@ def asperity_land(rough: Any, composite_modulus_pa: float, gap_inner_m: NDArray,
     jac = np.zeros((*h1.shape, 2, 2))
     span = np.abs(h2 - h1) / rough.sigma_m
     closed = (span >= ASPERITY_CLOSED_FORM_MIN_SPAN) & (rough.f52_method == "exact")
-    for mask, fn in ((closed, _asperity_closed), (~closed, _asperity_quadrature)):
+    # no asperity load where the whole land is beyond the table's end (F_5/2(12) ~ 1e-35,
+    # zero in land_reaction too)
+    touching = np.minimum(h1, h2) < TABLE_LAMBDA_MAX * rough.sigma_m
+    for mask, fn in ((closed & touching, _asperity_closed),
+                     (~closed & touching, _asperity_quadrature)):
         if np.any(mask):
             w, m, dw, dm = fn(rough, composite_modulus_pa, h1[mask], h2[mask], width_m)
             load[mask], moment[mask] = w, m
@@ -341,16 +399,21 @@ def twisted_land_reaction(groove: Groove, gap_inner_m: ArrayLike, gap_outer_m: A
     else:
         dp = max(float(ambient_pressure_pa) - float(groove.cavitation_pressure_pa), 0.0)
     floor = 1e-3 * (roughness.sigma_m if roughness is not None else 1e-6)
-    sq = twisted_squeeze(np.maximum(h1, floor), np.maximum(h2, floor), v1, v2,
-                         viscosity_pa_s=viscosity_pa_s, width_m=groove.land_width_m,
-                         cavitation_dp_pa=dp)
-    d_gap = sq.d_gap * np.stack([h1 > floor, h2 > floor], axis=-1)[:, None, :]
     chi, dchi = flooded_fraction(0.5 * (h1 + h2), groove.flooded_gap_m, groove.flooded_band_m)
-    sq_w, sq_m = chi * sq.load_n_m, chi * sq.moment_n
+    # the squeeze film only where the land is (partly) flooded: a dry land costs nothing
+    wet = (chi > 0.0) | (dchi != 0.0)
+    w, m = np.zeros(h1.shape), np.zeros(h1.shape)
+    d_gap, d_rate = np.zeros((*h1.shape, 2, 2)), np.zeros((*h1.shape, 2, 2))
+    sq = twisted_squeeze(np.maximum(h1[wet], floor), np.maximum(h2[wet], floor), v1[wet],
+                         v2[wet], viscosity_pa_s=viscosity_pa_s,
+                         width_m=groove.land_width_m, cavitation_dp_pa=dp)
+    w[wet], m[wet], d_gap[wet], d_rate[wet] = sq.load_n_m, sq.moment_n, sq.d_gap, sq.d_rate
+    d_gap *= np.stack([h1 > floor, h2 > floor], axis=-1)[:, None, :]
+    sq_w, sq_m = chi * w, chi * m
     stiff = chi[:, None, None] * d_gap
-    stiff[:, 0, :] += 0.5 * (dchi * sq.load_n_m)[:, None]
-    stiff[:, 1, :] += 0.5 * (dchi * sq.moment_n)[:, None]
-    damp = chi[:, None, None] * sq.d_rate
+    stiff[:, 0, :] += 0.5 * (dchi * w)[:, None]
+    stiff[:, 1, :] += 0.5 * (dchi * m)[:, None]
+    damp = chi[:, None, None] * d_rate
     asp_w, asp_m = np.zeros(h1.shape), np.zeros(h1.shape)
     if groove.asperity == "greenwood-tripp" and roughness is not None:
         if composite_modulus_pa is None:
