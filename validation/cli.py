@@ -54,7 +54,7 @@ FLAGS = {
     "convergence": "--convergence", "model": "--model", "basis": "--basis",
     "point": "--point", "operating_point": "--point", "speed_rpm": "--speed-rpm",
     "oil_temperature_c": "--oil-temp-c", "throttle": "--throttle", "step_deg": "--step-deg",
-    "modes": "--modes",
+    "modes": "--modes", "spec_path": "SPEC", "workers": "--workers", "dask": "--dask",
 }
 
 
@@ -204,6 +204,27 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from validation.sweep import format_sweep, run_sweep
+
+    try:
+        doc = run_sweep(args.spec, args.out, workers=args.workers, dask=args.dask,
+                        retry_failed=args.retry_failed, progress=_progress(args))
+    except KeyboardInterrupt as err:   # the finished cases and their table are kept
+        what = "terminated" if isinstance(err, _Terminated) else "interrupted"
+        console.line(f"ringdyn: sweep {what}; the finished cases and their table are in "
+                     f"{args.out} (run the same command again to resume)")
+        return 143 if isinstance(err, _Terminated) else 130
+    if args.json:
+        _emit_json(doc)
+    else:
+        print(format_sweep(doc))
+    if doc["failed"] and not args.quiet:   # recorded, not fatal: the others ran
+        _info(f"ringdyn: note: {doc['failed']} case(s) failed; their errors are in the "
+              "status and error columns of results.csv")
+    return 0
+
+
 # --- parser ----------------------------------------------------------------------------
 class _Help(argparse.RawDescriptionHelpFormatter):
     """Help with each option's default (when it has a meaningful one) and the examples
@@ -342,6 +363,25 @@ def _report_parsers(sub: Any, points: str) -> None:
     rep.add_argument("--quick", action="store_true", help="coarse meshes and steps (smoke run)")
 
 
+def _sweep_parser(sub: Any) -> None:
+    p = _command(sub, "sweep", "many cycles of a case from a sweep spec (TOML), resumable",
+                 cmd_sweep, ["sweep validation/cases/sweep_example.toml --out sweep/",
+                             "sweep spec.toml --out sweep/ --workers 2 --quiet",
+                             "sweep spec.toml --out sweep/ --dask local:2"],
+                 out=False, case_flag=False)
+    p.add_argument("spec", metavar="SPEC", help="the sweep spec (TOML; docs/sweeps.md)")
+    p.add_argument("--out", metavar="DIR", type=Path, required=True,
+                   help="the sweep folder (new, empty, or this spec's earlier sweep: "
+                        "finished cases are skipped)")
+    p.add_argument("--workers", metavar="N", type=_positive_int, default=None,
+                   help="local worker processes (default: the cores)")
+    p.add_argument("--dask", metavar="ADDRESS", default=None,
+                   help="run on the Dask scheduler at ADDRESS (tcp://HOST:PORT), or on a "
+                        "LocalCluster of N workers with local:N (pip install -e \".[dask]\")")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="run again the cases an earlier run recorded as failed")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``ringdyn`` argument parser."""
     from validation import __version__
@@ -359,6 +399,7 @@ def build_parser() -> argparse.ArgumentParser:
     _modes_parser(sub)
     _simulate_parser(sub, points)
     _report_parsers(sub, points)
+    _sweep_parser(sub)
     return parser
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import os
 import signal
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 
@@ -55,3 +55,37 @@ def run_tasks(fn: Callable[..., Any], tasks: Sequence[tuple[Any, ...]], *,
         raise
     pool.shutdown()
     return out
+
+
+def iter_tasks(fn: Callable[..., Any], tasks: Sequence[tuple[Any, ...]], *,
+               workers: int | None = None,
+               cost: Sequence[float] | None = None) -> Iterator[tuple[int, Any]]:
+    """``(i, fn(*tasks[i]))`` for every task, as each finishes (1 worker: in order, here).
+
+    The same pool as :func:`run_tasks` (fork, workers ignore SIGINT), for a driver that
+    keeps each result as it comes (a sweep): when the consumer stops early (Ctrl-C, an
+    error, ``close()``), the running workers are stopped at once and the rest cancelled.
+    """
+    n = default_workers() if workers is None else int(workers)
+    n = min(n, len(tasks))
+    if n <= 1:
+        for i, t in enumerate(tasks):
+            yield i, fn(*t)
+        return
+    import concurrent.futures
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork" if os.name == "posix" else "spawn")
+    order = sorted(range(len(tasks)), key=lambda i: -cost[i]) if cost else range(len(tasks))
+    pool = concurrent.futures.ProcessPoolExecutor(max_workers=n, mp_context=ctx,
+                                                  initializer=_ignore_sigint)
+    try:
+        futures = {pool.submit(fn, *tasks[i]): i for i in order}
+        for fut in concurrent.futures.as_completed(futures):
+            yield futures[fut], fut.result()
+    except BaseException:
+        for proc in list(getattr(pool, "_processes", {}).values()):
+            proc.terminate()     # do not wait for the running solves
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
