@@ -41,8 +41,8 @@ def _difference(old: dict[str, Any], new: dict[str, Any]) -> str:
         if old.get(k) != new.get(k):
             if k == "case_keys":
                 a, b = old.get(k) or [], new.get(k) or []
-                i = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a),
-                                                                                 len(b)))
+                i = next((i for i, (x, y) in enumerate(zip(a, b, strict=False)) if x != y),
+                         min(len(a), len(b)))
                 return f"its case {i} differs ({len(a)} cases there, {len(b)} in this spec)"
             return f"its {k} = {_short(old.get(k))}, this spec's {k} = {_short(new.get(k))}"
     return "its settings differ"

@@ -21,6 +21,7 @@ import io
 import json
 import time
 import traceback
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -58,7 +59,7 @@ def _read_basis(path: Path, key: str, ring: Any) -> Any:
             return None
         basis = ModalBasis.load(io.BytesIO(arrays["basis"].tobytes()))
         basis.check_ring(ring)
-    except (OSError, ValueError, KeyError, EOFError, InputError):
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, InputError):
         return None       # missing, truncated, corrupt or foreign: recompute
     return basis
 
