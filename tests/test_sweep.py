@@ -2,8 +2,9 @@
 the workers or on an interruption, a failing case is recorded and the others run, and
 nothing on disk is trusted that does not match (docs/sweeps.md).
 
-Rigid cycles at 5 deg keep this file fast. The failing case and the Ctrl-C are stand-ins
-injected into :func:`validation.sweep_run._simulate` (forked pool workers inherit them).
+Rigid cycles at 5 deg keep this file fast. The failing case is a real one (a Reynolds
+tolerance no solver reaches: it fails at its first step); the Ctrl-C is a stand-in
+injected into :func:`validation.sweep_run._simulate` of this process (one worker).
 """
 
 from __future__ import annotations
@@ -15,32 +16,31 @@ import shutil
 import numpy as np
 import pytest
 
-from analytic.errors import ConvergenceError, InputError
+from analytic.errors import InputError
 from validation import sweep_run
 from validation.cli import main
 from validation.sweep import check_sweep_dir, run_sweep
 from validation.sweep_spec import parse_spec
 from validation.sweep_table import read_table
 
-CROWNS = [5e-6, 12e-6, 15e-6]          # the last one fails (stand-in)
-SPEC = (f'points = ["1000rpm-40C-part"]\nstep_deg = 5\n'
-        f'[axes]\n"profile.crown_height_m" = {CROWNS}\n')
+CROWNS = [5e-6, 12e-6]
+SPEC = ('points = ["1000rpm-40C-part"]\nstep_deg = 5\n'
+        + "".join(f'[[cases]]\n"profile.crown_height_m" = {c}\n' for c in CROWNS)
+        + '[[cases]]\n"cycle.reynolds_tol" = 1e-300\n')    # fails: no step converges
 OUTPUTS = ("power_loss_mean_w", "power_loss_peak_w", "h_min_min_m", "ring_lift_max_m",
            "twist_abs_max_rad")
 
 
 @pytest.fixture(scope="module")
-def failing(request):
-    """_simulate with a stand-in failure for the third crown; ``state["stop_at"]`` = an
-    index makes that case raise KeyboardInterrupt (a Ctrl-C in the middle of a sweep)."""
+def failing():
+    """``state["stop_at"]`` = an index makes that case raise KeyboardInterrupt (a Ctrl-C
+    in the middle of a sweep)."""
     real = sweep_run._simulate
     state = {"stop_at": None}
 
     def fake(case, cache_dir):
         if case.index == state["stop_at"]:
             raise KeyboardInterrupt
-        if case.values["profile.crown_height_m"] == CROWNS[2]:
-            raise ConvergenceError("stand-in failure", {"crank_angle_deg": 42.5})
         return real(case, cache_dir)
 
     mp = pytest.MonkeyPatch()
@@ -80,14 +80,16 @@ def test_failing_case_is_recorded_and_the_others_finish(pool2):
     assert (doc["cases"], doc["ran"], doc["failed"]) == (3, 3, 1)
     t = read_table(out / "results.npz")
     assert list(t["status"]) == ["ok", "ok", "failed"]
-    assert "stand-in failure" in t["error"][2] and t["error"][0] == ""
+    assert "did not converge" in t["error"][2] and t["error"][0] == ""
     assert np.all(np.isfinite(t["power_loss_mean_w"][:2]))
     assert np.isnan(t["power_loss_mean_w"][2])
     rec = json.loads((out / "cases" / t["id"][2] / "case.json").read_text())
     assert rec["error"]["type"] == "ConvergenceError"
-    assert rec["error"]["where"]["crank_angle_deg"] == 42.5 and "frame" in rec["error"]["where"]
+    assert rec["error"]["where"]["crank_angle_deg"] == -90.0     # the lead-in's first step
+    assert "frame" in rec["error"]["where"] and "files" not in rec
     csv = (out / "results.csv").read_text().splitlines()
-    assert len(csv) == 4 and csv[0].startswith("id,profile.crown_height_m,point,")
+    assert len(csv) == 4
+    assert csv[0].startswith("id,profile.crown_height_m,cycle.reynolds_tol,point,")
     assert (out / "index.html").is_file()
 
 
@@ -144,8 +146,9 @@ def test_resumed_after_ctrl_c_gives_the_uninterrupted_table(failing, pool2, spec
 
 def test_another_spec_is_refused_naming_the_difference(pool2):
     out, _ = pool2
-    other = parse_spec({"points": ["1000rpm-40C-part"], "step_deg": 4,
-                        "axes": {"profile.crown_height_m": CROWNS}})
+    import tomllib
+
+    other = parse_spec({**tomllib.loads(SPEC), "step_deg": 4})
     with pytest.raises(InputError) as exc:
         check_sweep_dir(out, other)
     assert exc.value.field == "out_dir" and "step_deg = 5.0" in str(exc.value) \
@@ -203,3 +206,12 @@ def test_basis_cache_is_shared_and_never_trusts_a_bad_entry(tmp_path, monkeypatc
     shutil.copy(entry, tmp_path / f"{key}.npz")
     got = sweep_run.cached_basis(tmp_path, other, "analytic", "full", 4)
     assert len(calls) == 3 and got.provenance["ring"]["youngs_modulus_pa"] == 1.6e11
+
+
+def test_dask_local_cluster_gives_the_table_of_the_pool(pool2, spec_file, tmp_path):
+    pytest.importorskip("dask.distributed", reason="the dask extra is not installed "
+                        "(pip install -e \".[dask]\")")
+    out = tmp_path / "dask"
+    doc = run_sweep(spec_file, out, dask="local:2")
+    assert (doc["ran"], doc["failed"]) == (3, 1)
+    _same(_table(out), _table(pool2[0]))
