@@ -20,7 +20,7 @@ from analytic.errors import InputError
 from validation import sweep_run
 from validation.cli import main
 from validation.sweep import check_sweep_dir, run_sweep
-from validation.sweep_spec import parse_spec
+from validation.sweep_spec import parse_sweep_spec
 from validation.sweep_table import read_table
 
 CROWNS = [5e-6, 12e-6]
@@ -148,7 +148,7 @@ def test_another_spec_is_refused_naming_the_difference(pool2):
     out, _ = pool2
     import tomllib
 
-    other = parse_spec({**tomllib.loads(SPEC), "step_deg": 4})
+    other = parse_sweep_spec({**tomllib.loads(SPEC), "step_deg": 4})
     with pytest.raises(InputError) as exc:
         check_sweep_dir(out, other)
     assert exc.value.field == "out_dir" and "step_deg = 5.0" in str(exc.value) \

@@ -7,13 +7,13 @@ import pytest
 
 from analytic.errors import InputError
 from validation.cli import main
-from validation.sweep_spec import load_spec, parse_spec
+from validation.sweep_spec import load_sweep_spec, parse_sweep_spec
 
 POINT = ["1000rpm-40C-part"]
 
 
 def test_axes_are_a_full_factorial_of_validated_cases():
-    spec = parse_spec({"models": ["rigid", "full"], "bases": ["analytic", "fe-beam"],
+    spec = parse_sweep_spec({"models": ["rigid", "full"], "bases": ["analytic", "fe-beam"],
                        "points": ["1000rpm-40C-part", "2000rpm-40C-part"], "step_deg": 2,
                        "axes": {"profile.crown_height_m": [5e-6, 1e-5, 1.5e-5],
                                 "ring.youngs_modulus_pa": [1.6e11, 2.03e11]}})
@@ -33,14 +33,14 @@ def test_axes_are_a_full_factorial_of_validated_cases():
 
 
 def test_default_is_the_built_in_case_at_all_its_points():
-    spec = parse_spec({})
+    spec = parse_sweep_spec({})
     assert [c.point.name for c in spec.cases] == list(spec.base.operating_points)
     assert {c.case.hash for c in spec.cases} == {spec.base.hash}
     assert {c.model for c in spec.cases} == {"rigid"}
 
 
 def test_explicit_point_lists_and_cases():
-    spec = parse_spec({"speed_rpm": [1200, 1800], "oil_temperature_c": [60],
+    spec = parse_sweep_spec({"speed_rpm": [1200, 1800], "oil_temperature_c": [60],
                        "throttle": ["part", "full"],
                        "cases": [{"ring.free_gap_m": 9e-3},
                                  {"ring.free_gap_m": 12e-3, "profile.crown_height_m": 8e-6}]})
@@ -55,9 +55,9 @@ def test_explicit_point_lists_and_cases():
 def test_latin_hypercube_has_one_sample_per_stratum_and_is_reproducible():
     doc = {"points": POINT, "lhs": {"samples": 8, "seed": 3, "ranges": {
         "profile.crown_height_m": [4e-6, 12e-6], "ring.free_gap_m": [8e-3, 13e-3]}}}
-    a, b = parse_spec(doc), parse_spec(doc)
+    a, b = parse_sweep_spec(doc), parse_sweep_spec(doc)
     assert [c.values for c in a.cases] == [c.values for c in b.cases]
-    other = parse_spec({**doc, "lhs": {**doc["lhs"], "seed": 4}})
+    other = parse_sweep_spec({**doc, "lhs": {**doc["lhs"], "seed": 4}})
     assert [c.values for c in other.cases] != [c.values for c in a.cases]
     for name, (lo, hi) in doc["lhs"]["ranges"].items():
         x = np.array([c.values[name] for c in a.cases])
@@ -91,7 +91,7 @@ def test_latin_hypercube_has_one_sample_per_stratum_and_is_reproducible():
 ])
 def test_bad_specs_name_the_field_and_value(doc, field, needle):
     with pytest.raises(InputError) as exc:
-        parse_spec(doc)
+        parse_sweep_spec(doc)
     assert exc.value.field == field and needle in str(exc.value)
 
 
@@ -108,7 +108,7 @@ def test_cli_refuses_a_bad_axis_value_in_one_line_before_running(tmp_path, capsy
 def test_case_path_is_relative_to_the_spec(tmp_path):
     (tmp_path / "ring.toml").write_text('name = "mine"\n[ring]\nfree_gap_m = 0.011\n')
     (tmp_path / "spec.toml").write_text('case = "ring.toml"\npoints = ["1000rpm-40C-part"]\n')
-    spec = load_spec(tmp_path / "spec.toml")
+    spec = load_sweep_spec(tmp_path / "spec.toml")
     assert spec.base.name == "mine" and spec.cases[0].case.ring.free_gap_m == 0.011
 
 
@@ -116,7 +116,7 @@ def test_example_spec_is_the_material_tension_profile_question():
     from importlib import resources
 
     path = resources.files("validation.cases").joinpath("sweep_example.toml")
-    spec = load_spec(str(path))
+    spec = load_sweep_spec(str(path))
     assert spec.axes == ("profile.crown_height_m", "ring.free_gap_m",
                          "ring.youngs_modulus_pa")
     assert len(spec.cases) == 3 * 3 * 2 * 2

@@ -199,10 +199,10 @@ def run_sweep(spec: Any, out_dir: str | Path, *, workers: int | None = None,
     from analytic._infra.files import atomic_write_bytes
     from validation.jsonio import dumps
     from validation.sweep_run import run_sweep_case
-    from validation.sweep_spec import SweepSpec, load_spec
+    from validation.sweep_spec import SweepSpec, load_sweep_spec
 
     if not isinstance(spec, SweepSpec):
-        spec = load_spec(spec)
+        spec = load_sweep_spec(spec)
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
         raise InputError("workers", workers, "an integer >= 1")

@@ -265,7 +265,7 @@ def _runs(doc: dict[str, Any]) -> tuple[list[tuple[str, str | None]], float, int
     return [(m, None if b == "-" else b) for m, b in runs], float(step), n_modes
 
 
-def parse_spec(doc: dict[str, Any], source: str = "<dict>") -> SweepSpec:
+def parse_sweep_spec(doc: dict[str, Any], source: str = "<dict>") -> SweepSpec:
     """Resolve a parsed spec (as from TOML) into a :class:`SweepSpec`; every case is built
     and checked here, before anything runs."""
     from validation.case import _suggest, load_case
@@ -325,7 +325,7 @@ def _check_bases(variants: list[Any], runs: list[tuple[str, str | None]],
                                  err.value, err.expected, err.hint) from None
 
 
-def load_spec(path: str | Path) -> SweepSpec:
+def load_sweep_spec(path: str | Path) -> SweepSpec:
     """Read and resolve a sweep spec file (TOML)."""
     p = Path(path)
     if not p.is_file():
@@ -336,4 +336,4 @@ def load_spec(path: str | Path) -> SweepSpec:
         raise InputError("spec_path", str(path), "valid TOML", str(err)) from None
     except UnicodeDecodeError:
         raise InputError("spec_path", str(path), "a UTF-8 text file") from None
-    return parse_spec(doc, source=str(p.resolve()))
+    return parse_sweep_spec(doc, source=str(p.resolve()))
