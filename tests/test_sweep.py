@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
 
 import numpy as np
@@ -117,17 +118,10 @@ def test_a_row_is_ringdyn_simulate_of_its_case(pool2, tmp_path, capsys):
     assert math.isnan(t["ring_lift_max_m"][0]) and math.isnan(t["twist_abs_max_rad"][0])
 
 
-def test_one_worker_gives_the_table_of_two(pool2, spec_file, tmp_path, capsys):
-    out1 = tmp_path / "one"
-    assert main(["sweep", str(spec_file), "--out", str(out1), "--workers", "1",
-                 "--json", "--quiet"]) == 0
-    doc = json.loads(capsys.readouterr().out)
-    assert (doc["ran"], doc["failed"]) == (3, 1)
-    _same(_table(out1), _table(pool2[0]))
-
-
-def test_resumed_after_ctrl_c_gives_the_uninterrupted_table(failing, pool2, spec_file,
-                                                             tmp_path, capsys):
+def test_one_worker_resumed_after_ctrl_c_gives_the_table_of_two_uninterrupted(
+        failing, pool2, spec_file, tmp_path, capsys):
+    """One worker, Ctrl-C during the second case, resumed: the table of the uninterrupted
+    two-worker run (so neither the workers nor the interruption change a number)."""
     out = tmp_path / "resumed"
     failing["stop_at"] = 1
     try:
@@ -137,8 +131,11 @@ def test_resumed_after_ctrl_c_gives_the_uninterrupted_table(failing, pool2, spec
     err = capsys.readouterr().err
     assert rc == 130 and "run the same command again to resume" in err
     assert list(read_table(out / "results.npz")["status"]) == ["ok"]   # what finished
-    doc = run_sweep(spec_file, out, workers=2)
-    assert (doc["skipped"], doc["ran"]) == (1, 2)
+    assert not (out / "index.html").exists()                           # page: when complete
+    assert main(["sweep", str(spec_file), "--out", str(out), "--workers", "1", "--json",
+                 "--quiet"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert (doc["skipped"], doc["ran"], doc["failed"]) == (1, 2, 1)
     _same(_table(out), _table(pool2[0]))
     again = run_sweep(spec_file, out, workers=2)         # nothing left to do
     assert (again["skipped"], again["ran"]) == (3, 0)
@@ -215,3 +212,37 @@ def test_dask_local_cluster_gives_the_table_of_the_pool(pool2, spec_file, tmp_pa
     doc = run_sweep(spec_file, out, dask="local:2")
     assert (doc["ran"], doc["failed"]) == (3, 1)
     _same(_table(out), _table(pool2[0]))
+
+
+def test_sweep_page_links_the_table_and_every_case(pool2):
+    out, _ = pool2
+    page = (out / "index.html").read_text()
+    t = read_table(out / "results.npz")
+    assert 'href="results.csv"' in page and 'href="results.npz"' in page
+    for case_id in t["id"]:
+        assert f'href="cases/{case_id}/case.json"' in page
+    shown = [float(v) for v in re.findall(r'data-key="power_loss_mean_w" data-value="'
+                                          r'([^"]+)"', page)]
+    assert shown[:2] == list(t["power_loss_mean_w"][:2]) and math.isnan(shown[2])  # failed
+
+
+def test_maps_and_sensitivities_are_computed_from_the_table(tmp_path):
+    """A made-up table with P ~ crown^2 E^0.5 and h ~ 1/crown: the page's elasticities are
+    those exponents, and the maps are drawn."""
+    from validation.sweep_report import write_report
+    from validation.sweep_table import rows
+
+    spec = parse_sweep_spec({"points": ["1000rpm-40C-part"], "axes": {
+        "profile.crown_height_m": [5e-6, 1e-5, 2e-5], "ring.youngs_modulus_pa": [1.6e11,
+                                                                                 2.03e11]}})
+    records = {}
+    for c in spec.cases:
+        x, e = c.values["profile.crown_height_m"], c.values["ring.youngs_modulus_pa"]
+        records[c.index] = {"status": "ok", "run_time_s": 0.0, "outputs": {
+            "power_loss_mean_w": 10.0 * (x / 1e-5) ** 2 * (e / 2e11) ** 0.5,
+            "power_loss_peak_w": 1.0, "h_min_min_m": 1e-6 * 1e-5 / x}}
+    page = write_report(tmp_path, spec, rows(records, spec.cases, spec.axes)).read_text()
+    got = [float(v) for v in re.findall(r'data-key="elasticity" data-value="([^"]+)"', page)]
+    assert got == pytest.approx([2.0, -1.0, 0.5, 0.0], abs=1e-12)
+    assert "Maps over profile.crown_height_m and ring.youngs_modulus_pa" in page
+    assert (tmp_path / "figures" / "map_0.png").stat().st_size > 5000

@@ -43,7 +43,7 @@ def rows(records: dict[int, dict[str, Any]], cases: Sequence[Any],
             continue
         outputs = rec.get("outputs", {})
         err = rec.get("error")
-        row = {"id": case.id, **{a: case.values.get(a) for a in axes},
+        row = {"id": case.id, **{a: _field(case, a) for a in axes},
                "point": case.point.name, "speed_rpm": case.point.speed_rpm,
                "oil_temperature_c": case.point.oil_temperature_c,
                "throttle": case.point.throttle, "model": case.model,
@@ -53,6 +53,15 @@ def rows(records: dict[int, dict[str, Any]], cases: Sequence[Any],
                "error": f"{err['type']}: {err['message']}" if err else ""}
         out.append({k: (math.nan if v is None else v) for k, v in row.items()})
     return out
+
+
+def _field(case: Any, axis: str) -> Any:
+    """The case's value of an axis field (also where its variant does not set it: then it
+    is the base case's value, which is what that cycle ran with)."""
+    if axis in case.values:
+        return case.values[axis]
+    sec, key = axis.split(".", 1)
+    return getattr(getattr(case.case, sec), key)
 
 
 def _cell(v: Any) -> str:
