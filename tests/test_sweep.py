@@ -132,11 +132,15 @@ def test_one_worker_resumed_after_ctrl_c_gives_the_table_of_two_uninterrupted(
     assert rc == 130 and "run the same command again to resume" in err
     assert list(read_table(out / "results.npz")["status"]) == ["ok"]   # what finished
     assert not (out / "index.html").exists()                           # page: when complete
+    stale = out / "cases" / ".0001-deadbeef.new-x1y2"    # a worker killed mid-write
+    stale.mkdir()
+    (stale / "case.json").write_text("{")
     assert main(["sweep", str(spec_file), "--out", str(out), "--workers", "1", "--json",
                  "--quiet"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert (doc["skipped"], doc["ran"], doc["failed"]) == (1, 2, 1)
     _same(_table(out), _table(pool2[0]))
+    assert not stale.exists()
     again = run_sweep(spec_file, out, workers=2)         # nothing left to do
     assert (again["skipped"], again["ran"]) == (3, 0)
 
@@ -150,6 +154,15 @@ def test_another_spec_is_refused_naming_the_difference(pool2):
         check_sweep_dir(out, other)
     assert exc.value.field == "out_dir" and "step_deg = 5.0" in str(exc.value) \
         and "step_deg = 4.0" in str(exc.value)
+
+
+def test_workers_and_dask_together_are_refused(spec_file, tmp_path, capsys):
+    out = tmp_path / "x"
+    assert main(["sweep", str(spec_file), "--out", str(out), "--workers", "2",
+                 "--dask", "local:2"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--workers = 2" in err and "--dask" in err
+    assert not out.exists()
 
 
 def test_a_folder_of_other_files_is_refused(tmp_path, spec_file):
@@ -246,3 +259,23 @@ def test_maps_and_sensitivities_are_computed_from_the_table(tmp_path):
     assert got == pytest.approx([2.0, -1.0, 0.5, 0.0], abs=1e-12)
     assert "Maps over profile.crown_height_m and ring.youngs_modulus_pa" in page
     assert (tmp_path / "figures" / "map_0.png").stat().st_size > 5000
+
+
+@pytest.mark.slow   # two in-plane cycles, ~20 s
+def test_elastic_cases_share_one_cached_basis_and_equal_simulate(tmp_path, capsys):
+    spec = tmp_path / "spec.toml"
+    spec.write_text('models = ["in-plane"]\npoints = ["1000rpm-40C-part"]\nstep_deg = 5\n'
+                    '[axes]\n"profile.crown_height_m" = [5e-6, 1e-5]\n')
+    out = tmp_path / "sweep"
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    assert len(list((out / "bases").glob("*.npz"))) == 1      # one ring: one basis
+    case = tmp_path / "case.toml"
+    case.write_text('name = "v12"\n[profile]\ncrown_height_m = 5e-6\n')
+    capsys.readouterr()
+    assert main(["simulate", "--case", str(case), "--model", "in-plane", "--point",
+                 "1000rpm-40C-part", "--step-deg", "5", "--json", "--quiet"]) == 0
+    sim = json.loads(capsys.readouterr().out)["summary"]
+    t = read_table(out / "results.npz")
+    assert list(t["basis"]) == ["analytic", "analytic"]
+    for key in ("power_loss_mean_w", "power_loss_peak_w", "h_min_min_m"):
+        assert t[key][0] == pytest.approx(sim[key], rel=1e-9, abs=0.0), key

@@ -74,6 +74,17 @@ def check_sweep_dir(out_dir: Any, spec: Any) -> Path:
     return path
 
 
+def _remove_stale(cases: Path) -> None:
+    """Temporary case folders of workers killed mid-write (a Ctrl-C, a lost worker): never
+    results, so a resumed sweep removes them."""
+    import shutil
+
+    if cases.is_dir():
+        for p in cases.glob(".*-*"):
+            if p.is_dir() and (".new-" in p.name or ".old-" in p.name):
+                shutil.rmtree(p, ignore_errors=True)
+
+
 def _sweep_doc(spec: Any) -> dict[str, Any]:
     return {"format": "ringdyn.Sweep/1", "spec_hash": spec.hash, "source": spec.source,
             "settings": spec.settings,
@@ -209,9 +220,13 @@ def run_sweep(spec: Any, out_dir: str | Path, *, workers: int | None = None,
     if dask is not None:
         from validation.sweep_dask import check_address
 
+        if workers is not None:
+            raise InputError("workers", workers, "no `workers` with `dask` (the cluster's "
+                             "workers run the cases)")
         check_address(dask)
     out = check_sweep_dir(out_dir, spec)
     t0 = time.perf_counter()
+    _remove_stale(out / "cases")
     atomic_write_bytes(out / SWEEP_FILE, (dumps(_sweep_doc(spec)) + "\n").encode())
     records = _finished(out, spec, retry_failed)
     pending = [c for c in spec.cases if c.index not in records]
