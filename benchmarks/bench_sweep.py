@@ -32,9 +32,12 @@ def _run(spec, root: Path, name: str, **kw) -> tuple[float, dict]:
     t = time.perf_counter()
     doc = run_sweep(spec, root / name, report=False, **kw)
     elapsed = time.perf_counter() - t
-    table = {k: v for k, v in read_table(root / name / "results.npz").items()
-             if k != "run_time_s"}
-    print(f"  {name:10s} {doc['cases']} cases ({doc['failed']} failed) in {elapsed:7.1f} s")
+    cols = read_table(root / name / "results.npz")
+    table = {k: v for k, v in cols.items() if k != "run_time_s"}
+    n = kw.get("workers") or 2
+    busy = float(cols["run_time_s"].sum())    # time spent inside the cases, all workers
+    print(f"  {name:10s} {doc['cases']} cases ({doc['failed']} failed) in {elapsed:7.1f} s; "
+          f"inside the cases {busy:7.1f} s = {busy / (n * elapsed):.0%} of {n} x wall")
     return elapsed, table
 
 

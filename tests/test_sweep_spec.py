@@ -125,3 +125,23 @@ def test_example_spec_is_the_material_tension_profile_question():
     pe = {c.case.ring.free_gap_m: c.case.ring.elastic_pressure_pa for c in spec.cases
           if c.case.ring.youngs_modulus_pa == 2.03e11}
     assert len(gaps) == 3 and pe[12.5e-3] / pe[8.5e-3] == pytest.approx(12.5 / 8.5)
+
+
+def test_progress_line_with_eta_in_place_only_on_a_terminal():
+    import io
+
+    from validation.sweep import _Progress
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    log, tty = io.StringIO(), Tty()
+    for stream in (log, tty):
+        tick = _Progress(3, stream)
+        for failed in (False, True, False):
+            tick(failed)
+    assert log.getvalue().count("\n") == 1 and "\r" not in log.getvalue()
+    assert "sweep 3/3 cases (1 failed)" in log.getvalue()
+    assert tty.getvalue().count("\r") == 3 and "ETA" in tty.getvalue()
+    assert tty.getvalue().endswith("\n")
