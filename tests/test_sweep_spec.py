@@ -85,6 +85,7 @@ def test_latin_hypercube_has_one_sample_per_stratum_and_is_reproducible():
     ({"speed_rpm": [1000], "throttle": ["full"]}, "oil_temperature_c", "given together"),
     ({"models": ["rigd"]}, "models", "one of: rigid"),
     ({"models": ["full"], "bases": ["fe-sold"]}, "bases", "one of: analytic"),
+    ({"bases": ["fe-beam"]}, "bases", "no bases with only the rigid model"),
     ({"step_deg": 7}, "step_deg", "<= 5"),
     ({"step_deg": 0.7}, "step_deg", "divisor of 720"),
     ({"models": ["full"], "n_modes": 500}, "n_modes", "integer in [1,"),

@@ -243,16 +243,21 @@ def _points(doc: dict[str, Any], case: Any) -> list[Any]:
 def _runs(doc: dict[str, Any]) -> tuple[list[tuple[str, str | None]], float, int]:
     """(model, basis) pairs, the step and the modes per plane."""
     from tribology.cycle import cycle_steps
+    from validation.case import _suggest
     from validation.simulate import BASIS_METHODS, MODELS
 
     models = _list("models", doc.get("models", ["rigid"]), str, "model names")
     for m in models:
         if m not in MODELS:
-            raise InputError("models", m, "one of: " + ", ".join(MODELS))
+            raise InputError("models", m, "one of: " + ", ".join(MODELS), _suggest(m, MODELS))
+    if "bases" in doc and set(models) == {"rigid"}:
+        raise InputError("bases", doc["bases"], "no bases with only the rigid model (it has "
+                         "no modal basis; the elastic models in-plane and full use one)")
     bases = _list("bases", doc.get("bases", ["analytic"]), str, "basis methods")
     for b in bases:
         if b not in BASIS_METHODS:
-            raise InputError("bases", b, "one of: " + ", ".join(BASIS_METHODS))
+            raise InputError("bases", b, "one of: " + ", ".join(BASIS_METHODS),
+                             _suggest(b, BASIS_METHODS))
     step = doc.get("step_deg", 0.25)
     if isinstance(step, bool) or not isinstance(step, (int, float)):
         raise InputError("step_deg", step, "a number (deg)")
