@@ -16,6 +16,7 @@ different spec is refused, naming the difference. docs/sweeps.md.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 import time
@@ -92,9 +93,11 @@ def _sweep_doc(spec: Any) -> dict[str, Any]:
                        "model": c.model, "basis": c.basis} for c in spec.cases]}
 
 
-def executor(workers: int | None = None, dask: str | None = None) -> Executor:
-    """``run(fn, tasks, cost=None)`` -> ``(i, fn(*tasks[i]))`` as each finishes: the local
-    process pool, or the Dask cluster at ``dask`` (``"local:N"``: a LocalCluster)."""
+def executor(workers: int | None = None,
+             dask: str | None = None) -> contextlib.AbstractContextManager[Executor]:
+    """Context yielding ``run(fn, tasks, cost=None)`` -> ``(i, fn(*tasks[i]))`` as each
+    finishes: on the local process pool, or on the Dask cluster at ``dask`` (``"local:N"``:
+    a LocalCluster, started once for the sweep)."""
     if dask is not None:
         from validation.sweep_dask import dask_executor
 
@@ -109,7 +112,7 @@ def executor(workers: int | None = None, dask: str | None = None) -> Executor:
             cost: Sequence[float] | None = None) -> Iterator[tuple[int, Any]]:
         return iter_tasks(fn, tasks, workers=n, cost=cost)
 
-    return run
+    return contextlib.nullcontext(run)
 
 
 class _Progress:
@@ -177,6 +180,21 @@ def _warm_bases(run: Executor, pending: list[Any], cache: Path, say: Progress) -
             pass
 
 
+def _run_pending(pending: list[Any], out: Path, session: Any,
+                 records: dict[int, dict[str, Any]], tick: Any, say: Progress) -> None:
+    """The pending cases on the executor ``session`` (bases first); each record is
+    added to ``records`` as its case finishes."""
+    from validation.sweep_run import run_sweep_case
+
+    with session as run:
+        _warm_bases(run, pending, out / "bases", say)
+        tasks = [(c, out / "cases", out / "bases") for c in pending]
+        for i, rec in run(run_sweep_case, tasks, cost=[_cost(c) for c in pending]):
+            records[pending[i].index] = rec
+            if tick:
+                tick(rec["status"] != "ok")
+
+
 def run_sweep(spec: Any, out_dir: str | Path, *, workers: int | None = None,
               dask: str | None = None, retry_failed: bool = False,
               progress: Progress = None, report: bool = True) -> dict[str, Any]:
@@ -209,7 +227,6 @@ def run_sweep(spec: Any, out_dir: str | Path, *, workers: int | None = None,
     """
     from analytic._infra.files import atomic_write_bytes
     from validation.jsonio import dumps
-    from validation.sweep_run import run_sweep_case
     from validation.sweep_spec import SweepSpec, load_sweep_spec
 
     if not isinstance(spec, SweepSpec):
@@ -234,16 +251,11 @@ def run_sweep(spec: Any, out_dir: str | Path, *, workers: int | None = None,
     if progress:
         progress(f"sweep: {len(spec.cases)} cases, {skipped} already finished, "
                  f"{len(pending)} to run" + (f" on {dask}" if dask else ""))
-    run = executor(workers, dask)
     tick = _Progress(len(pending)) if progress else None
     completed = False
     try:
-        _warm_bases(run, pending, out / "bases", progress)
-        tasks = [(c, out / "cases", out / "bases") for c in pending]
-        for i, rec in run(run_sweep_case, tasks, cost=[_cost(c) for c in pending]):
-            records[pending[i].index] = rec
-            if tick:
-                tick(rec["status"] != "ok")
+        if pending:
+            _run_pending(pending, out, executor(workers, dask), records, tick, progress)
         completed = True
     finally:   # also on Ctrl-C: the table of what finished (the page only when complete)
         files = _write_outputs(out, spec, records, report and completed)

@@ -9,6 +9,7 @@ system on a real cluster). The results do not depend on where a case ran.
 
 from __future__ import annotations
 
+import contextlib
 import re
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
@@ -30,22 +31,21 @@ def check_address(address: str) -> None:
                          "dask.distributed is not importable") from None
 
 
-def dask_executor(address: str) -> Callable[..., Iterator[tuple[int, Any]]]:
-    """``run(fn, tasks, cost=None)`` -> ``(i, fn(*tasks[i]))`` as each finishes on the
-    cluster; a LocalCluster (``local:N``) lives as long as one ``run``."""
+@contextlib.contextmanager
+def dask_executor(address: str) -> Iterator[Callable[..., Iterator[tuple[int, Any]]]]:
+    """Context of one client (and, for ``local:N``, one LocalCluster) for the whole sweep;
+    yields ``run(fn, tasks, cost=None)`` -> ``(i, fn(*tasks[i]))`` as each finishes."""
     check_address(address)
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if address.startswith("local:"):
+        cluster = LocalCluster(n_workers=int(address[6:]), threads_per_worker=1,
+                               processes=True, dashboard_address=None)
+    client = Client(cluster if cluster is not None else address)
 
     def run(fn: Callable[..., Any], tasks: Sequence[tuple[Any, ...]],
             cost: Sequence[float] | None = None) -> Iterator[tuple[int, Any]]:
-        from dask.distributed import Client, LocalCluster, as_completed
-
-        cluster = None
-        if address.startswith("local:"):
-            cluster = LocalCluster(n_workers=int(address[6:]), threads_per_worker=1,
-                                   processes=True, dashboard_address=None)
-            client = Client(cluster)
-        else:
-            client = Client(address)
         futures: dict[Any, int] = {}
         try:
             order = sorted(range(len(tasks)), key=lambda i: -cost[i]) if cost \
@@ -57,8 +57,10 @@ def dask_executor(address: str) -> Callable[..., Iterator[tuple[int, Any]]]:
         finally:
             for fut in futures:     # stop what is left (an interrupt, an error)
                 fut.cancel()
-            client.close()
-            if cluster is not None:
-                cluster.close()
 
-    return run
+    try:
+        yield run
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
