@@ -188,3 +188,60 @@ def test_matrix2_projects_the_station_jacobians(twist_block):
     want = gm.matrix(k[:, 0, 0]) - (blk.pu * k[:, 0, 1]) @ blk.beta.T \
         - (blk.pb * k[:, 1, 0]) @ blk.u.T - (blk.pb * k[:, 1, 1]) @ blk.beta.T
     np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-14 * np.max(np.abs(want)))
+
+
+# ----------------------------------------------------------------------- the cycle step
+def _stepper(twist_coupling):
+    from tribology.cycle import CycleOptions
+    from tribology.elastic import ElasticOptions
+    from tribology.elastic_step import ElasticStepper
+    from tribology.params import OPERATING_POINTS, Engine, GasModel, Liner, Lubricant
+    from tribology.profile import FaceProfile
+
+    basis = solve_modes(RING, "both", 20, twist_inertia=True)
+    el = ElasticOptions(n_stations=24, n_modes_in_plane=6, n_modes_out_of_plane=20,
+                        twist_coupling=twist_coupling)
+    return ElasticStepper(RING, Engine(), GasModel(), Lubricant(), Roughness(), Liner(),
+                          OPERATING_POINTS["1000rpm-40C-part"], basis, True, Groove(),
+                          FaceProfile(), 200, CycleOptions(), el)
+
+
+def _run(stepper, th0, n, step):
+    from tribology.runin import CrankPoint
+
+    st = stepper.start(CrankPoint(0, th0, th0))
+    for k in range(1, n + 1):
+        st = stepper.advance(st, CrankPoint(k, th0 + k * step, th0 + k * step))
+    return st
+
+
+def test_two_way_ring_settles_into_torque_equilibrium():
+    """Released at rest at mid-clearance at 60 deg (expansion, 1000 rpm / 40 degC / part
+    throttle), the twisting ring settles on its lower land's film: after 24 deg every
+    elastic mode is in static equilibrium with the torques and forces at its state,
+    the rigid modes are unloaded, and the torques are the ones the paper's Phi_F = 0
+    leaves out (friction, face pressure and lands each ~0.06 N m/m)."""
+    stepper = _stepper("two-way")
+    st = _run(stepper, 60.0, 12, 2.0)
+    blk = stepper.oop_block
+    el = blk.omega > 0
+    q = st.groove.modal
+    resid = np.linalg.norm(blk.omega[el] ** 2 * st.x_oop[el] - q[el])
+    assert resid < 1e-3 * np.linalg.norm(q[el])            # measured 3e-5
+    tw = st.groove.twist
+    parts = np.abs([np.mean(tw.friction_n), np.mean(tw.face_n), np.mean(tw.lands_n)])
+    assert np.all(parts > 0.02) and np.all(parts < 0.2)      # N m/m
+    # the rigid modes carry almost no net load: the lands balance gas, inertia and
+    # friction (translation: 2.5e-6 of the load; the slowly moving tilt: 3e-3)
+    ext, film = st.groove.modal_external[~el], st.groove.modal_film[~el]
+    assert np.all(np.abs(q[~el]) <= 1e-2 * (np.abs(ext) + np.abs(film)) + 1e-9)
+    beta = st.x_oop @ blk.beta
+    assert 1e-3 < np.max(np.abs(beta)) < 3e-3                # rad; measured 1.85e-3
+    assert stepper.n_stalled == 0
+
+
+def test_one_way_ring_does_not_twist_in_a_round_bore():
+    stepper = _stepper("one-way")
+    st = _run(stepper, 60.0, 3, 2.0)
+    assert np.max(np.abs(st.x_oop @ stepper.oop_block.beta)) == 0.0
+    assert st.groove.twist is None

@@ -165,9 +165,11 @@ class ElasticStepper:
             mass_per_length_kg_m=basis.mass_per_length_kg_m, film_tol=self.elastic.film_tol,
             max_iterations=self.elastic.max_iterations, twist=self.two_way)
 
-    def liner_torque(self, film: FilmState) -> LinerTorque | None:
-        """The liner's torque line load (two-way twist), else None."""
-        return liner_torque(self.film, film) if self.two_way else None
+    def liner_torque(self, film: FilmState, previous: LinerTorque | None = None
+                     ) -> LinerTorque | None:
+        """The liner's torque line load (two-way twist), else None; ``previous``: the
+        linearisation of this (sub)step to reuse."""
+        return liner_torque(self.film, film, previous) if self.two_way else None
 
     # --------------------------------------------------------------------- inputs
     def inputs(self, th: float) -> CrankInputs:
@@ -429,6 +431,7 @@ class _OutOfPlaneIterate:
         f0 = st.q_oop + st.groove.modal_film + kg @ st.x_oop + cg @ st.v_oop
         self.x, self.v = coupled_step(st.x_oop, st.v_oop, f0, f0, dt, oop.k0() + kg,
                                       oop.c0() + cg)
+        self.torque: LinerTorque | None = None      # two-way twist: reused in the step
 
     def update(self, film: FilmState, inp: CrankInputs, change: float, tol: float,
                film_scale: float, where: dict[str, Any]) -> float:
@@ -439,10 +442,11 @@ class _OutOfPlaneIterate:
         beta0 = film.motion.beta_rad
         uf0 = film.face_axial_velocity_m_s
         u_ref = max(abs(film.sliding_speed_m_s), 0.1)
+        self.torque = stepper.liner_torque(film, self.torque)
         self.loads, self.x_acc, self.v_acc, self.x, self.v = stepper.groove_modes.solve(
             st.q_oop, st.x_oop, st.v_oop, self.dt, self.x, self.v, inp.cylinder_pressure_pa,
             inp.piston_acceleration_m_s2, film.friction.total_n_m, where,
-            velocity_tol_m_s=tol * u_ref, torque=stepper.liner_torque(film))
+            velocity_tol_m_s=tol * u_ref, torque=self.torque)
         dbeta = np.max(np.abs(self.x @ oop.beta - beta0)) * 0.5 * stepper.film.b
         duf = np.max(np.abs(self.v @ oop.u - 0.5 * stepper.film.d * (self.v @ oop.beta)
                             - uf0))

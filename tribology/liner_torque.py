@@ -56,8 +56,13 @@ def _perturbed_moment(film_model: Any, film: Any, motion: Any) -> np.ndarray:
     return np.broadcast_to(m, (film_model.n_stations,))
 
 
-def liner_torque(film_model: Any, film: Any) -> LinerTorque:
+def liner_torque(film_model: Any, film: Any, previous: LinerTorque | None = None
+                 ) -> LinerTorque:
     """The liner's torque line load at ``film`` and the face moment's linearisation.
+
+    ``previous``: a linearisation of the same (sub)step to reuse (its ``k``, ``c``; the
+    moment and the reference twist are always those of ``film``). The fixed point then
+    converges linearly instead of quadratically, at no extra Reynolds solve.
 
     Parameters
     ----------
@@ -74,6 +79,12 @@ def liner_torque(film_model: Any, film: Any) -> LinerTorque:
     """
     motion = film.motion
     m0 = face_moment_n(film_model, film)
+    friction = friction_moment_n(film.friction.total_n_m, film_model.d)
+    beta_ref = np.array(motion.beta_rad, dtype=float)
+    rate_ref = np.array(motion.beta_rate_rad_s, dtype=float)
+    if previous is not None:
+        return LinerTorque(friction, m0, beta_ref, rate_ref, previous.stiffness_n,
+                           previous.damping_n_s)
     db = TWIST_STEP_RAD
     m_b = _perturbed_moment(film_model, film, replace(motion,
                                                       beta_rad=motion.beta_rad + db))
@@ -84,8 +95,5 @@ def liner_torque(film_model: Any, film: Any) -> LinerTorque:
     # the unperturbed reference re-solved the same way cancels the solver's tolerance
     m_ref = _perturbed_moment(film_model, film, motion)
     film_model.sensitivity_solves += 1
-    return LinerTorque(
-        friction_n=friction_moment_n(film.friction.total_n_m, film_model.d),
-        face_n=m0, beta_ref_rad=np.array(motion.beta_rad, dtype=float),
-        rate_ref_rad_s=np.array(motion.beta_rate_rad_s, dtype=float),
-        stiffness_n=-(m_b - m_ref) / db, damping_n_s=-(m_r - m_ref) / dr)
+    return LinerTorque(friction, m0, beta_ref, rate_ref, stiffness_n=-(m_b - m_ref) / db,
+                       damping_n_s=-(m_r - m_ref) / dr)

@@ -112,7 +112,6 @@ def run_model(case: Any, op: Any, *, model: str = "rigid", basis: str = "analyti
         return run_cycle(case.ring, case.engine, case.gas, case.lubricant, case.roughness,
                          case.liner, op, profile=case.profile, options=case.cycle,
                          step_deg=step_deg, progress=printer, provenance=case.provenance())
-    from fem.basis import compute_basis
     from tribology.elastic import run_elastic_cycle
 
     if modal_basis is None:
@@ -121,7 +120,7 @@ def run_model(case: Any, op: Any, *, model: str = "rigid", basis: str = "analyti
         if progress:
             progress(f"computing the {basis} modal basis ({n_modes} modes per plane)...")
         plane = "in-plane" if model == "in-plane" else "both"
-        modal_basis = compute_basis(case.ring, basis, plane=plane, n_modes=n_modes)
+        modal_basis = _basis(case, model, basis, plane, n_modes)
     return run_elastic_cycle(case.ring, case.engine, case.gas, case.lubricant,
                              case.roughness, case.liner, op, basis=modal_basis, model=model,
                              groove=case.groove, profile=case.profile, step_deg=step_deg,
@@ -180,6 +179,25 @@ def run_case(case: Any = None, point: str = "1500rpm-120C-full", *, model: str =
                      modal_basis=modal_basis)
 
 
+def _basis(case: Any, model: str, method: str, plane: str, n_modes: int) -> Any:
+    """The modal basis of an elastic run; with twist inertia for the two-way twist (the
+    solid has it built in: its basis is then normalised with ``rho I_p beta^2`` too)."""
+    from fem.basis import compute_basis
+
+    twist = _two_way(case, model)
+    if twist and method == "fe-solid":
+        from fem.solid import solve_fe_solid
+
+        return solve_fe_solid(case.ring, n_per_plane=n_modes, twist_inertia=True)
+    return compute_basis(case.ring, method, plane=plane, n_modes=n_modes,
+                         twist_inertia=twist)
+
+
+def _two_way(case: Any, model: str) -> bool:
+    """The full model with the two-way twist needs a basis with twist inertia."""
+    return model == "full" and case.elastic.twist_coupling == "two-way"
+
+
 def check_simulate_request(case: Any, *, model: str = "rigid", basis: str | None = None,
                            point: str | None = None, speed_rpm: float | None = None,
                            oil_temperature_c: float | None = None,
@@ -207,7 +225,8 @@ def check_simulate_request(case: Any, *, model: str = "rigid", basis: str | None
     if basis not in BASIS_METHODS:
         raise InputError("basis", basis, "one of: " + ", ".join(BASIS_METHODS))
     check_basis_request(case.ring, basis, plane="in-plane" if model == "in-plane" else "both",
-                        n_modes=n_modes)
+                        n_modes=n_modes,
+                        twist_inertia=_two_way(case, model) and basis != "fe-solid")
     return op, basis
 
 

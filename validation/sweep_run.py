@@ -140,8 +140,11 @@ def _simulate(case: Any, cache_dir: Path) -> tuple[dict[str, Any], Any]:
     from validation.simulate import run_model
 
     c = case
-    basis = None if c.basis is None else cached_basis(cache_dir, c.case.ring, c.basis,
-                                                      c.model, c.n_modes)
+    # the two-way twist needs a twist-inertia basis: computed per case by run_model (the
+    # cache holds the bases of the one-way models)
+    two_way = c.model == "full" and c.case.elastic.twist_coupling == "two-way"
+    basis = None if c.basis is None or two_way else cached_basis(
+        cache_dir, c.case.ring, c.basis, c.model, c.n_modes)
     t0 = time.perf_counter()
     result = run_model(c.case, c.point, model=c.model, basis=c.basis or "analytic",
                        step_deg=c.step_deg, n_modes=c.n_modes, modal_basis=basis)
