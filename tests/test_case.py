@@ -159,7 +159,8 @@ def test_run_case_is_the_notebook_entry_point(tmp_path):
     from validation import run_case
 
     assert set(validation.__all__) == {"Case", "__version__", "builtin_case", "load_case",
-                                       "run_case"}
+                                       "run_case", "SweepSpec", "load_sweep_spec",
+                                       "run_sweep"}
     assert validation.load_case is load_case and validation.builtin_case is builtin_case
     path = write_template(tmp_path / "c.toml")
     by_default = run_case(step_deg=5.0)
