@@ -40,6 +40,11 @@ _LAZY = {
     "closed_ring_torque_twist": "analytic.static_torque",
     "uniform_torque_response": "analytic.static_torque",
     "uniform_torque_twist": "analytic.static_torque",
+    "Section": "analytic.section",
+    "SectionProperties": "analytic.section",
+    "polygon_properties": "analytic.section",
+    "section_outline": "analytic.section",
+    "section_properties": "analytic.section",
 }
 
 __all__ = [
@@ -51,6 +56,8 @@ __all__ = [
     "OutOfPlaneFields",
     "OutOfPlaneSpectrum",
     "Ring",
+    "Section",
+    "SectionProperties",
     "TorqueResponse",
     "closed_ring_frequencies_out_of_plane",
     "closed_ring_torque_twist",
@@ -66,6 +73,9 @@ __all__ = [
     "out_of_plane_mode_fields",
     "out_of_plane_spectrum",
     "pair_by_mac",
+    "polygon_properties",
+    "section_outline",
+    "section_properties",
     "solve_in_plane",
     "solve_modes",
     "solve_out_of_plane",

@@ -7,7 +7,8 @@ The export functions import meshio, so they are loaded on first use.
 Modules: :mod:`fem.beam` (curved-beam FE), :mod:`fem.solid` (3-D model and drivers) with
 :mod:`fem.solid_mesh`, :mod:`fem.solid_element`, :mod:`fem.solid_sections`;
 :mod:`fem.eigen` (free-free eigensolver shared by both), :mod:`fem.basis`,
-:mod:`fem.convergence`, :mod:`fem.export`.
+:mod:`fem.convergence`, :mod:`fem.export`; :mod:`fem.section_fe` (2-D FE of the
+cross-section: torsion constant, shear centre).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from fem.solid import SolidModel, extract_centroid_line, solve_fe_solid, solve_s
 __all__ = [
     "METHODS",
     "BeamPlaneModes",
+    "SectionFEResult",
     "SolidModel",
     "compute_basis",
     "export_modes",
@@ -29,6 +31,7 @@ __all__ = [
     "mode_field_names",
     "richardson",
     "solid_convergence_study",
+    "solve_section",
     "solve_fe_beam",
     "solve_fe_solid",
     "solve_solid_model",
@@ -37,6 +40,7 @@ __all__ = [
 
 #: Names loaded on first access (module that defines them).
 _LAZY = {"export_modes": "fem.export", "mode_field_names": "fem.export",
-         "to_meshio": "fem.export"}
+         "to_meshio": "fem.export", "SectionFEResult": "fem.section_fe",
+         "solve_section": "fem.section_fe"}
 
 __getattr__, __dir__ = lazy_names(__name__, _LAZY, globals())

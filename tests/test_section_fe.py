@@ -1,0 +1,134 @@
+"""2-D FE of the cross-section: torsion constant and shear centre against closed forms."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from analytic.ring import rectangle_torsion_constant
+from analytic.section import Section, section_outline
+from fem.section_fe import mesh_polygon, solve_section, triangulate_polygon
+
+D, B = 3.5e-3, 1.15e-3          # the V12 ring (paper Table 4)
+
+
+def _rect(a, t):
+    return np.array([(0.0, 0.0), (a, 0.0), (a, t), (0.0, t)])
+
+
+def test_mesh_covers_the_polygon_exactly():
+    out = section_outline(Section("inner-step", step_radial_m=1e-3, step_axial_m=0.4e-3,
+                                  corner="top"), D, B)
+    p, t = triangulate_polygon(out)
+    a, b, c = (p[t[:, k]] for k in range(3))
+    areas = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
+                   - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+    assert np.all(areas > 0)        # counter-clockwise, none flat
+    assert areas.sum() == pytest.approx(D * B - 1e-3 * 0.4e-3, rel=1e-13)
+    mesh = mesh_polygon(out, B / 8)
+    levels = math.log(mesh.t.shape[1] / len(t), 4)   # uniform refinements: 4 per triangle
+    assert levels == round(levels) >= 1
+    edges = mesh.p[:, mesh.facets[0]] - mesh.p[:, mesh.facets[1]]
+    assert np.linalg.norm(edges, axis=0).max() <= B / 8
+
+
+def test_rectangle_torsion_brackets_the_series_and_converges_at_order_4():
+    """Warping (upper) and Prandtl (lower) bounds of the Timoshenko-Goodier series (s.109);
+    P2 elements: the energy error, hence the error of J, falls as h^4 on this smooth
+    problem (the rectangle's convex corners do not limit it)."""
+    exact = rectangle_torsion_constant(D, B)
+    errs = []
+    for h in (B / 2, B / 4, B / 8):
+        res = solve_section(_rect(D, B), h_m=h)
+        assert res.torsion_lower_bound_m4 < exact < res.torsion_constant_m4
+        errs.append(res.torsion_constant_m4 / exact - 1.0)
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > 3.4) and np.all(orders < 4.6), orders
+    assert errs[-1] < 1e-5                        # the default mesh (B / 8)
+
+
+def test_thin_strip_limit():
+    """a/t = 40: J -> a t^3/3 (1 - 0.630 t/a) (Timoshenko-Goodier eq. (163)); the FE
+    reproduces the series within its own bracket, and the strip limit a t^3/3 within
+    the series' end correction 0.63 t/a = 1.6 %."""
+    a, t = 40.0e-3, 1.0e-3
+    res = solve_section(_rect(a, t), h_m=t / 4)
+    series = rectangle_torsion_constant(a, t)
+    assert res.torsion_lower_bound_m4 < series < res.torsion_constant_m4
+    assert res.torsion_bracket_rel < 1e-4
+    ratio = res.torsion_constant_m4 / (a * t**3 / 3)
+    assert ratio == pytest.approx(1.0 - 0.630247 * t / a, rel=2e-4)
+
+
+def test_ellipse_error_is_the_geometric_error_of_the_inscribed_polygon():
+    """J = pi a^3 b^3 / (a^2 + b^2) (Timoshenko-Goodier s.105). The N-gon inscribed in
+    the ellipse lacks the relative area delta = 1 - sin(2 pi/N)/(2 pi/N) ~ (2 pi/N)^2/6,
+    and J, of dimension area^2, about 2 delta: the error is geometric, of order 2 in
+    N (order 2 in h with straight-sided elements), while the FE bracket is far smaller."""
+    a, b = 2.0e-3, 1.0e-3
+    exact = math.pi * a**3 * b**3 / (a**2 + b**2)
+    errs = []
+    for n in (16, 32):
+        th = 2 * math.pi * np.arange(n) / n
+        res = solve_section(np.c_[a * np.cos(th), b * np.sin(th)])
+        err = res.torsion_constant_m4 / exact - 1.0
+        delta = 1.0 - math.sin(2 * math.pi / n) / (2 * math.pi / n)
+        assert err == pytest.approx(-2.0 * delta, rel=0.03)
+        assert res.torsion_bracket_rel < 0.01 * abs(err)
+        assert abs(res.shear_centre_r_m) < 1e-6 * a and abs(res.shear_centre_z_m) < 1e-6 * b
+        errs.append(err)
+    assert math.log2(errs[0] / errs[1]) == pytest.approx(2.0, abs=0.05)
+
+
+@pytest.mark.parametrize("section", [
+    Section(),
+    Section("keystone", taper_deg=4.0),
+])
+def test_shear_centre_of_a_symmetric_section_is_on_its_axis(section):
+    """Symmetric about z = b/2 (the meshes are not): the shear centre is on that axis;
+    for the rectangle (doubly symmetric) it is the centroid."""
+    res = solve_section(section_outline(section, D, B))
+    assert res.shear_centre_z_m == pytest.approx(B / 2, abs=1e-6 * B)
+    if section.is_rectangle:
+        assert res.shear_centre_r_m == pytest.approx(D / 2, abs=1e-9 * D)
+    else:  # keystone: on the wide (running-face) side of mid-thickness, toward the centroid
+        assert D / 2 < res.shear_centre_r_m < D
+
+
+def _channel(h, bf, t):
+    """Channel with web height h and flange width bf (centre-line dimensions), wall t;
+    the web's centre line at r = 0, flanges toward +r."""
+    return np.array([(-t / 2, -h / 2 - t / 2), (bf, -h / 2 - t / 2), (bf, -h / 2 + t / 2),
+                     (t / 2, -h / 2 + t / 2), (t / 2, h / 2 - t / 2), (bf, h / 2 - t / 2),
+                     (bf, h / 2 + t / 2), (-t / 2, h / 2 + t / 2)])
+
+
+def test_channel_shear_centre_tends_to_the_thin_walled_formula():
+    """Thin-walled channel, equal walls: shear centre e = 3 bf^2 / (6 bf + h) from the
+    web's centre line, on the side away from the flanges (Timoshenko & Gere, Mechanics
+    of Materials, s.6.9; Roark Table 10.4). Thin-walled theory is the limit t -> 0: the
+    difference falls with t (observed: as t^2) and is 1 % at t/h = 0.05."""
+    h, bf = 20e-3, 10e-3
+    e = 3 * bf**2 / (6 * bf + h)
+    errs = []
+    for t in (1.0e-3, 0.5e-3):
+        res = solve_section(_channel(h, bf, t), h_m=t / 2)
+        assert res.shear_centre_z_m == pytest.approx(0.0, abs=1e-6 * h)
+        errs.append(abs(-res.shear_centre_r_m - e) / e)
+    assert errs[0] < 0.012 and errs[1] < 0.003
+    assert math.log2(errs[0] / errs[1]) == pytest.approx(2.0, abs=0.2)
+
+
+def test_re_entrant_corner_converges_more_slowly_but_stays_bracketed():
+    """The inner step's 270 deg corner makes the warping function singular (r^(2/3)):
+    J converges at order 4/3, and the warping/Prandtl bracket still holds the limit."""
+    out = section_outline(Section("inner-step", step_radial_m=1e-3, step_axial_m=0.4e-3,
+                                  corner="top"), D, B)
+    res = [solve_section(out, h_m=h) for h in (B / 2, B / 4, B / 8)]
+    j = np.array([r.torsion_constant_m4 for r in res])
+    lo = np.array([r.torsion_lower_bound_m4 for r in res])
+    assert np.all(np.diff(j) < 0) and np.all(np.diff(lo) > 0)   # monotone from both sides
+    order = math.log2((j[0] - j[1]) / (j[1] - j[2]))
+    assert order == pytest.approx(4.0 / 3.0, abs=0.25)
