@@ -31,9 +31,9 @@ __all__ = [
     "mode_field_names",
     "richardson",
     "solid_convergence_study",
-    "solve_section",
     "solve_fe_beam",
     "solve_fe_solid",
+    "solve_section",
     "solve_solid_model",
     "to_meshio",
 ]

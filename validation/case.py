@@ -5,6 +5,9 @@ A case file has one table per parameter dataclass plus named operating points::
     name = "my-engine"
     [ring]          # analytic.ring.Ring
     radius_m = 44.52e-3
+    [ring.section]  # analytic.section.Section (omitted: the rectangle)
+    shape = "inner-bevel"
+    ...
     [engine]        # tribology.params.Engine
     ...
     [operating_points.1500rpm-120C-full]
@@ -36,6 +39,7 @@ from typing import Any
 from analytic.errors import InputError
 from analytic.params import describe_range
 from analytic.ring import Ring
+from analytic.section import Section, section_outline
 
 BUILTIN_CASE = "v12"
 
@@ -85,20 +89,30 @@ class Case:
     elastic: Any
     operating_points: dict[str, Any] = field(default_factory=dict)
     source: str = "<built-in>"
+    #: The ring's cross-section, ``[ring.section]`` (analytic.section.Section).
+    section: Section = field(default_factory=Section)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-dict form (the same shape as the case file)."""
+        """Plain-dict form (the same shape as the case file; ``[ring.section]`` nested)."""
         out: dict[str, Any] = {"name": self.name}
         for sec in _sections():
             out[sec] = dataclasses.asdict(getattr(self, sec))
+        out["ring"]["section"] = dataclasses.asdict(self.section)
         out["operating_points"] = {k: dataclasses.asdict(v)
                                    for k, v in self.operating_points.items()}
         return out
 
     @property
     def hash(self) -> str:
-        """SHA-256 (first 16 hex digits) of the resolved values: provenance of results."""
-        blob = json.dumps(self.to_dict(), sort_keys=True, default=str).encode()
+        """SHA-256 (first 16 hex digits) of the resolved values: provenance of results.
+
+        The default rectangle section is left out, so cases written before sections
+        existed keep their hash.
+        """
+        doc = self.to_dict()
+        if self.section == Section():
+            del doc["ring"]["section"]
+        blob = json.dumps(doc, sort_keys=True, default=str).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
 
     def provenance(self) -> dict[str, str]:
@@ -233,7 +247,15 @@ def parse_case(data: dict[str, Any], source: str = "<dict>") -> Case:
     name = data.get("name", Path(source).stem if source.startswith("/") else "case")
     if not isinstance(name, str) or not name:
         raise InputError("name", name, "a non-empty string")
-    built = {sec: build_section(sec, cls, data.get(sec, {})) for sec, cls in sections.items()}
+    ring_table = data.get("ring", {})
+    section_table = {}
+    if isinstance(ring_table, dict) and "section" in ring_table:
+        ring_table = dict(ring_table)
+        section_table = ring_table.pop("section")
+    tables = {**data, "ring": ring_table}
+    built = {sec: build_section(sec, cls, tables.get(sec, {}))
+             for sec, cls in sections.items()}
+    section = build_ring_section(section_table, built["ring"])
     op_cls = _operating_point_class()
     if "operating_points" in data:
         ops_in = data["operating_points"]
@@ -258,9 +280,25 @@ def parse_case(data: dict[str, Any], source: str = "<dict>") -> Case:
         # A trace path in a case file is relative to the case file, not the shell.
         built["gas"] = dataclasses.replace(
             gas, trace_file=str(Path(source).parent / gas.trace_file))
-    case = Case(name=name, operating_points=ops, source=source, **built)
+    case = Case(name=name, operating_points=ops, source=source, section=section, **built)
     _check_relations(case)
     return case
+
+
+def build_ring_section(table: Any, ring: Ring) -> Section:
+    """The ``[ring.section]`` table as a :class:`Section`, its outline checked against
+    the ring's ``radial_thickness_m`` and ``axial_width_m`` (errors name
+    ``ring.section.KEY``)."""
+    if not isinstance(table, dict):
+        raise InputError("ring.section", table, "a table [ring.section] of key = value "
+                         "pairs (shape = ..., see docs/sections.md)")
+    section = build_section("ring.section", Section, table)
+    try:
+        section_outline(section, ring.radial_thickness_m, ring.axial_width_m)
+    except InputError as err:
+        name = err.field.split(".", 1)[-1]
+        raise InputError(f"ring.section.{name}", err.value, err.expected, err.hint) from None
+    return section
 
 
 def _check_relations(case: Case) -> None:
@@ -335,8 +373,17 @@ def write_template(path: str | Path, *, overwrite: bool = False) -> Path:
 
 def describe_case(case: Case) -> dict[str, Any]:
     """Resolved case plus derived quantities (``ringdyn case show``)."""
-    out = case.to_dict()
-    out["derived"] = {"ring": case.ring.derived()}
+    from analytic.section import section_properties
+
+    doc = case.to_dict()
+    section = doc["ring"].pop("section")
+    out: dict[str, Any] = {}
+    for key, value in doc.items():    # [ring.section] as a table of its own, after [ring]
+        out[key] = value
+        if key == "ring":
+            out["ring.section"] = {k: v for k, v in section.items() if v is not None}
+    out["derived"] = {"ring": case.ring.derived(), "section": section_properties(
+        case.section, case.ring.radial_thickness_m, case.ring.axial_width_m).to_dict()}
     for sec in ("engine", "lubricant", "roughness"):
         out["derived"][sec] = getattr(case, sec).derived()
     out["derived"]["liner"] = case.liner.derived(case.ring)

@@ -93,7 +93,12 @@ def _progress(args: argparse.Namespace) -> Callable[[str], None] | None:
 def _case(args: argparse.Namespace):
     from validation.case import load_case
 
-    return load_case(args.case)
+    case = load_case(args.case)
+    if args.command not in ("case", "section"):   # they model only the rectangle
+        from validation.section import require_rectangular_section
+
+        require_rectangular_section(case, args.command)
+    return case
 
 
 def _positive_int(text: str) -> int:
@@ -159,6 +164,18 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from validation.simulate import format_summary
 
         print(format_summary(doc))
+    return 0
+
+
+def cmd_section(args: argparse.Namespace) -> int:
+    from validation.section import format_section, section_command
+
+    doc = section_command(_case(args), out_dir=args.out,
+                          progress=None if args.json else _progress(args))
+    if args.json:
+        _emit_json(doc)
+    else:
+        print(format_section(doc))
     return 0
 
 
@@ -287,6 +304,14 @@ def _modes_parser(sub: Any) -> None:
                    help="mesh-convergence study (fe-beam, fe-solid) with Richardson estimate")
 
 
+def _section_parser(sub: Any) -> None:
+    _command(sub, "section", "cross-section properties: area, centroid, second moments "
+             "and principal axes (exact), torsion constant and shear centre (2-D FE)",
+             cmd_section, ["section", "section --case keystone.toml --json",
+                           "section --case bevel.toml --out out/  # section.json, "
+                           "section.png"])
+
+
 def _simulate_parser(sub: Any, points: str) -> None:
     p = _command(sub, "simulate", "transient ring tribodynamics over the 720 deg cycle",
                  cmd_simulate, [
@@ -357,6 +382,7 @@ def build_parser() -> argparse.ArgumentParser:
     points = ", ".join(_builtin_point_names())
     _case_parsers(sub)
     _modes_parser(sub)
+    _section_parser(sub)
     _simulate_parser(sub, points)
     _report_parsers(sub, points)
     return parser
