@@ -69,6 +69,9 @@ def test_keystone_against_the_trapezoid_formulas():
     assert p.area_m2 == pytest.approx(D * (B + b_in) / 2, rel=1e-13)
     assert p.centroid_r_m == pytest.approx(D * (b_in + 2 * B) / (3 * (b_in + B)), rel=1e-13)
     assert p.centroid_z_m == pytest.approx(B / 2, rel=1e-13)
+    # centroidal I about the axis parallel to the flanks (Roark Table A.1 case 4)
+    assert p.i_rr_m4 == pytest.approx(D**3 * (B**2 + 4 * B * b_in + b_in**2)
+                                      / (36 * (B + b_in)), rel=1e-12)
     # int over r of the chord's own w^3/12, w(r) linear from b_in to B
     assert p.i_zz_m4 == pytest.approx(D * (B**4 - b_in**4) / (48 * (B - b_in)), rel=1e-12)
     assert abs(p.i_rz_m4) < 1e-12 * p.i_rr_m4 and abs(p.principal_angle_deg) < 1e-9

@@ -50,9 +50,9 @@ def test_rectangle_torsion_brackets_the_series_and_converges_at_order_4():
 
 
 def test_thin_strip_limit():
-    """a/t = 40: J -> a t^3/3 (1 - 0.630 t/a) (Timoshenko-Goodier eq. (163)); the FE
-    reproduces the series within its own bracket, and the strip limit a t^3/3 within
-    the series' end correction 0.63 t/a = 1.6 %."""
+    """a/t = 40: J -> a t^3/3 (1 - 0.630 t/a) (Timoshenko & Goodier ch. 10: the
+    narrow rectangle and the s.109 series). The FE brackets the series, and its ratio
+    to the strip limit a t^3/3 is the series' end correction 1 - 0.63 t/a (1.6 %)."""
     a, t = 40.0e-3, 1.0e-3
     res = solve_section(_rect(a, t), h_m=t / 4)
     series = rectangle_torsion_constant(a, t)
@@ -63,10 +63,11 @@ def test_thin_strip_limit():
 
 
 def test_ellipse_error_is_the_geometric_error_of_the_inscribed_polygon():
-    """J = pi a^3 b^3 / (a^2 + b^2) (Timoshenko-Goodier s.105). The N-gon inscribed in
-    the ellipse lacks the relative area delta = 1 - sin(2 pi/N)/(2 pi/N) ~ (2 pi/N)^2/6,
-    and J, of dimension area^2, about 2 delta: the error is geometric, of order 2 in
-    N (order 2 in h with straight-sided elements), while the FE bracket is far smaller."""
+    """J = pi a^3 b^3 / (a^2 + b^2) (Timoshenko & Goodier ch. 10, elliptic section).
+    The N-gon inscribed in the ellipse lacks the relative area
+    delta = 1 - sin(2 pi/N)/(2 pi/N) ~ (2 pi/N)^2/6, and J (dimension area^2) about
+    2 delta: the error is geometric, of order 2 in N (order 2 in h with straight-sided
+    elements), while the FE bracket of the polygon's own J is far smaller."""
     a, b = 2.0e-3, 1.0e-3
     exact = math.pi * a**3 * b**3 / (a**2 + b**2)
     errs = []
@@ -122,8 +123,10 @@ def test_channel_shear_centre_tends_to_the_thin_walled_formula():
 
 
 def test_re_entrant_corner_converges_more_slowly_but_stays_bracketed():
-    """The inner step's 270 deg corner makes the warping function singular (r^(2/3)):
-    J converges at order 4/3, and the warping/Prandtl bracket still holds the limit."""
+    """The inner step's 270 deg corner makes the warping function singular (rho^(2/3)):
+    J converges at order 4/3 asymptotically instead of 4 (observed 1.50 on h = b/2 ..
+    b/8, 1.38 on b/4 .. b/16: from above, pre-asymptotic), and the warping/Prandtl
+    bracket still holds the limit, monotone from both sides."""
     out = section_outline(Section("inner-step", step_radial_m=1e-3, step_axial_m=0.4e-3,
                                   corner="top"), D, B)
     res = [solve_section(out, h_m=h) for h in (B / 2, B / 4, B / 8)]
@@ -131,4 +134,27 @@ def test_re_entrant_corner_converges_more_slowly_but_stays_bracketed():
     lo = np.array([r.torsion_lower_bound_m4 for r in res])
     assert np.all(np.diff(j) < 0) and np.all(np.diff(lo) > 0)   # monotone from both sides
     order = math.log2((j[0] - j[1]) / (j[1] - j[2]))
-    assert order == pytest.approx(4.0 / 3.0, abs=0.25)
+    assert 4.0 / 3.0 - 0.1 < order < 1.6
+
+
+def _roark_trapezoid(m, n, length):
+    """Roark's Formulas for Stress and Strain (7th ed.) Table 10.1, isosceles trapezoid
+    with parallel sides m >= n a distance ``length`` apart (an approximate fit)."""
+    s = (m - n) / length
+    v_l = 0.10504 - 0.10 * s + 0.0848 * s**2 - 0.06746 * s**3 + 0.0515 * s**4
+    v_s = 0.10504 + 0.10 * s + 0.0848 * s**2 + 0.06746 * s**3 + 0.0515 * s**4
+    return length / 12 * (m + n) * (m**2 + n**2) - v_l * m**4 - v_s * n**4
+
+
+def test_keystone_torsion_against_roarks_trapezoid():
+    """Roark's fit reproduces the rectangle's series to 3.3e-5 (s = 0) and drifts with
+    the taper; measured against the bracketed FE: 0.07 % at 2 deg, 0.28 % at 4 deg,
+    0.96 % at 7.5 deg. Tolerance 0.5 % at 4 deg: the fit's accuracy, not the FE's
+    (whose bracket is 2e-6)."""
+    assert _roark_trapezoid(B, B, D) == pytest.approx(rectangle_torsion_constant(D, B),
+                                                       rel=5e-5)
+    sec = Section("keystone", taper_deg=4.0)
+    res = solve_section(section_outline(sec, D, B))
+    assert res.torsion_bracket_rel < 1e-5
+    b_in = B - 2 * D * math.tan(math.radians(4.0))
+    assert _roark_trapezoid(B, b_in, D) == pytest.approx(res.torsion_constant_m4, rel=5e-3)
