@@ -19,7 +19,8 @@ orthogonal to ``r`` and ``z`` (eq. (10)), a 2 x 2 system in the sectorial produc
 
 Mesh: the outline's edges are split to about the section's smaller extent, the polygon is
 ear-clipped (best-shaped ear first) and made Delaunay by edge flips, then refined
-uniformly (each triangle into four similar ones) to the requested size; quadratic
+uniformly (each triangle into four similar ones) to the requested size, and locally
+around re-entrant corners (where the warping function is singular); quadratic
 triangles (P2). The polygon is meshed exactly, so the area properties are exact; a curved
 outline (an ellipse in the tests) enters as its inscribed polygon, a geometric error
 O(h^2) stated where it is used.
@@ -34,14 +35,20 @@ from typing import Any
 
 import numpy as np
 
+from analytic._infra.checks import check_count
 from analytic.errors import InputError
 from analytic.section import SectionProperties, check_simple_polygon, polygon_properties
 
-__all__ = ["SectionFEResult", "mesh_polygon", "solve_section", "triangulate_polygon"]
+__all__ = ["SectionFEResult", "mesh_polygon", "reflex_vertices", "solve_section",
+           "triangulate_polygon"]
 
 #: Default element size as a fraction of the section's smaller extent (docs/sections.md
 #: s.4: the bracket of J is below 1e-5 relative at this size for the V12 rectangle).
 DEFAULT_H_FRACTION = 1.0 / 8.0
+#: Local refinements around re-entrant corners, where the warping function is singular
+#: (rho^(2/3) at 270 deg): 6 levels take the inner step's bracket from 4.9e-4 to 3.2e-6
+#: for 35 % more elements (docs/sections.md s.4).
+GRADE_LEVELS = 6
 
 
 # --- mesh ---------------------------------------------------------------------------
@@ -173,8 +180,17 @@ def triangulate_polygon(outline: np.ndarray, h0_m: float | None = None
     return pts, _flip_to_delaunay(pts, _ear_clip(pts))
 
 
-def mesh_polygon(outline: np.ndarray, h_m: float) -> Any:
-    """``skfem.MeshTri`` of the polygon, refined uniformly until edges are <= ``h_m``."""
+def reflex_vertices(outline: np.ndarray) -> np.ndarray:
+    """Vertices of a CCW polygon whose interior angle exceeds 180 deg (re-entrant)."""
+    pts = np.asarray(outline, dtype=float)
+    u, v = pts - np.roll(pts, 1, axis=0), np.roll(pts, -1, axis=0) - pts
+    return pts[u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] < 0.0]
+
+
+def mesh_polygon(outline: np.ndarray, h_m: float, grade_levels: int = 0) -> Any:
+    """``skfem.MeshTri`` of the polygon, refined uniformly until edges are <= ``h_m``,
+    then ``grade_levels`` times locally around each re-entrant corner (the elements
+    within ``h 2^-k`` of it at level k: the element size falls as the distance)."""
     from skfem import MeshTri
 
     if not (isinstance(h_m, (int, float)) and math.isfinite(h_m) and h_m > 0):
@@ -183,6 +199,12 @@ def mesh_polygon(outline: np.ndarray, h_m: float) -> Any:
     mesh = MeshTri(p.T.copy(), t.T.copy())
     while _max_edge(mesh) > h_m:
         mesh = mesh.refined()
+    corners = reflex_vertices(outline)
+    for level in range(grade_levels if len(corners) else 0):
+        centres = mesh.p[:, mesh.t].mean(axis=1)
+        dist = np.min(np.hypot(centres[0][:, None] - corners[:, 0],
+                               centres[1][:, None] - corners[:, 1]), axis=1)
+        mesh = mesh.refined(np.nonzero(dist < h_m * 0.5**level)[0])
     return mesh
 
 
@@ -272,7 +294,8 @@ def _shear_centre(props: SectionProperties, i_wr: float, i_wz: float
     return float(r_p), float(z_p)
 
 
-def solve_section(outline: np.ndarray, *, h_m: float | None = None) -> SectionFEResult:
+def solve_section(outline: np.ndarray, *, h_m: float | None = None,
+                  grade_levels: int = GRADE_LEVELS) -> SectionFEResult:
     """Torsion constant (warping and Prandtl bounds) and shear centre of a polygon.
 
     Parameters
@@ -281,6 +304,8 @@ def solve_section(outline: np.ndarray, *, h_m: float | None = None) -> SectionFE
         Counter-clockwise simple polygon (r, z) in m (:func:`analytic.section.section_outline`).
     h_m : float, optional
         Largest element edge (m); default ``DEFAULT_H_FRACTION`` x the smaller extent.
+    grade_levels : int
+        Local refinements around re-entrant corners (:func:`mesh_polygon`); 0: uniform.
     """
     from skfem import Basis, ElementTriP2, condense, solve
 
@@ -289,7 +314,8 @@ def solve_section(outline: np.ndarray, *, h_m: float | None = None) -> SectionFE
     props = polygon_properties(pts)
     if h_m is None:
         h_m = DEFAULT_H_FRACTION * float(np.ptp(pts, axis=0).min())
-    mesh = mesh_polygon(pts, h_m)
+    grade_levels = check_count("grade_levels", grade_levels, 0, 12)
+    mesh = mesh_polygon(pts, h_m, grade_levels)
     basis = Basis(mesh, ElementTriP2())
     k, f, one, rv, zv = _forms(basis, props.centroid_r_m, props.centroid_z_m)
     psi = _warping(k, f, one)
@@ -302,8 +328,10 @@ def solve_section(outline: np.ndarray, *, h_m: float | None = None) -> SectionFE
         torsion_constant_m4=j_warp, torsion_lower_bound_m4=j_prandtl,
         shear_centre_r_m=props.centroid_r_m + r_p, shear_centre_z_m=props.centroid_z_m + z_p,
         properties=props,
-        settings={"h_m": float(h_m), "element": "P2 (quadratic triangle)"},
+        settings={"h_m": float(h_m), "grade_levels": grade_levels,
+                  "element": "P2 (quadratic triangle)"},
         provenance={"method": "fe-section (scikit-fem)", "n_elements": int(mesh.t.shape[1]),
                     "n_dofs": int(basis.N), "h_max_m": _max_edge(mesh),
+                    "re_entrant_corners": len(reflex_vertices(pts)),
                     "area_fe_rel_error": area_fe / props.area_m2 - 1.0,
                     "elapsed_s": time.perf_counter() - t0})

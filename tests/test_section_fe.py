@@ -129,7 +129,7 @@ def test_re_entrant_corner_converges_more_slowly_but_stays_bracketed():
     bracket still holds the limit, monotone from both sides."""
     out = section_outline(Section("inner-step", step_radial_m=1e-3, step_axial_m=0.4e-3,
                                   corner="top"), D, B)
-    res = [solve_section(out, h_m=h) for h in (B / 2, B / 4, B / 8)]
+    res = [solve_section(out, h_m=h, grade_levels=0) for h in (B / 2, B / 4, B / 8)]
     j = np.array([r.torsion_constant_m4 for r in res])
     lo = np.array([r.torsion_lower_bound_m4 for r in res])
     assert np.all(np.diff(j) < 0) and np.all(np.diff(lo) > 0)   # monotone from both sides
@@ -158,3 +158,24 @@ def test_keystone_torsion_against_roarks_trapezoid():
     assert res.torsion_bracket_rel < 1e-5
     b_in = B - 2 * D * math.tan(math.radians(4.0))
     assert _roark_trapezoid(B, b_in, D) == pytest.approx(res.torsion_constant_m4, rel=5e-3)
+
+
+def test_graded_mesh_at_the_re_entrant_corner_and_mirror_symmetry():
+    """Local refinement at the step's corner (the default) tightens the bracket 80-fold
+    at h = b/4 for 2.4 x the elements (measured; 150-fold for +35 % at the default b/8,
+    docs/sections.md), inside the uniform mesh's bracket; a bottom step is the mirror
+    image of a top one (same J, shear centre mirrored about b/2)."""
+    kw = {"step_radial_m": 1e-3, "step_axial_m": 0.4e-3}
+    top = section_outline(Section("inner-step", corner="top", **kw), D, B)
+    uniform = solve_section(top, h_m=B / 4, grade_levels=0)
+    graded = solve_section(top, h_m=B / 4)
+    assert graded.provenance["re_entrant_corners"] == 1
+    assert graded.torsion_bracket_rel < uniform.torsion_bracket_rel / 50
+    assert uniform.torsion_lower_bound_m4 < graded.torsion_lower_bound_m4 \
+        < graded.torsion_constant_m4 < uniform.torsion_constant_m4
+    assert graded.provenance["n_elements"] < 3 * uniform.provenance["n_elements"]
+    bottom = solve_section(section_outline(Section("inner-step", corner="bottom", **kw),
+                                           D, B), h_m=B / 4)
+    assert bottom.torsion_constant_m4 == pytest.approx(graded.torsion_constant_m4, rel=1e-12)
+    assert bottom.shear_centre_r_m == pytest.approx(graded.shear_centre_r_m, rel=1e-9)
+    assert bottom.shear_centre_z_m == pytest.approx(B - graded.shear_centre_z_m, rel=1e-9)
