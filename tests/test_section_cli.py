@@ -6,6 +6,8 @@ import json
 import tomllib
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from analytic.errors import InputError
 from analytic.ring import Ring
@@ -102,6 +104,9 @@ def test_case_show_prints_the_section_table(tmp_path, capsys):
     assert doc["ring.section"]["bevel_m"] == 5e-4 and "section" not in doc["ring"]
     assert doc["derived"]["section"]["area_m2"] == pytest.approx(4.025e-6 - 0.125e-6,
                                                                   rel=1e-14)
+    # the Ring's rectangle values are not shown as if they were this section's
+    assert "area_m2" not in doc["derived"]["ring"] and "alpha_rad" in doc["derived"]["ring"]
+    assert describe_case(builtin_case())["derived"]["ring"]["area_m2"] == Ring().area_m2
 
 
 def test_default_section_keeps_the_case_hash():
@@ -112,6 +117,33 @@ def test_default_section_keeps_the_case_hash():
     assert explicit.to_dict() == builtin_case().to_dict()
     assert explicit.hash == builtin_case().hash
     assert parse_case(tomllib.loads(BEVEL)).hash != builtin_case().hash
+
+
+def test_bad_out_is_exit_2_before_computing(tmp_path, capsys):
+    (tmp_path / "f").write_text("x")
+    rc, out, err = _run(capsys, "section", "--out", str(tmp_path / "f"))
+    assert rc == 2 and out == "" and err.count("\n") == 1 and "--out" in err
+
+
+_VALUES = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(),
+                    st.text(max_size=6), st.booleans(),
+                    st.lists(st.lists(st.floats(-1e-2, 1e-2), max_size=3), max_size=5))
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(table=st.dictionaries(st.sampled_from(["shape", "taper_deg", "bevel_m", "corner",
+                                              "step_radial_m", "step_axial_m", "points_m",
+                                              "sape"]), _VALUES, max_size=4),
+       shape=st.sampled_from(["rectangle", "keystone", "inner-bevel", "inner-step",
+                              "polygon"]))
+def test_no_section_table_crashes_the_loader(table, shape):
+    """Whatever [ring.section] says, the loader returns a Case or raises InputError
+    naming a ring.section field."""
+    table = {"shape": shape, **table}
+    try:
+        parse_case({"ring": {"section": table}})
+    except InputError as err:
+        assert err.field.startswith("ring.section"), err
 
 
 def test_section_errors_from_python_name_the_field():

@@ -371,6 +371,12 @@ def write_template(path: str | Path, *, overwrite: bool = False) -> Path:
                          err.strerror or str(err)) from None
 
 
+#: ``Ring.derived()`` keys computed for the rectangular section: not shown for another one.
+_RECTANGLE_KEYS = ("area_m2", "mass_per_length_kg_m", "i_out_of_plane_m4", "i_in_plane_m4",
+                   "torsion_constant_m4", "torsional_stiffness_nm2", "stiffness_parameter_k",
+                   "rotary_inertia_kg_m")
+
+
 def describe_case(case: Case) -> dict[str, Any]:
     """Resolved case plus derived quantities (``ringdyn case show``)."""
     from analytic.section import section_properties
@@ -382,7 +388,10 @@ def describe_case(case: Case) -> dict[str, Any]:
         out[key] = value
         if key == "ring":
             out["ring.section"] = {k: v for k, v in section.items() if v is not None}
-    out["derived"] = {"ring": case.ring.derived(), "section": section_properties(
+    ring = case.ring.derived()
+    if not case.section.is_rectangle:   # the Ring's section values are the rectangle's
+        ring = {k: v for k, v in ring.items() if k not in _RECTANGLE_KEYS}
+    out["derived"] = {"ring": ring, "section": section_properties(
         case.section, case.ring.radial_thickness_m, case.ring.axial_width_m).to_dict()}
     for sec in ("engine", "lubricant", "roughness"):
         out["derived"][sec] = getattr(case, sec).derived()
