@@ -209,42 +209,51 @@ def check_simple_polygon(pts: np.ndarray, field: str) -> None:
         raise InputError(field, f"vertex {k + 1} repeated",
                          "a closed outline without repeated vertices",
                          "the outline is open there (zero-length edge)")
-    for i in range(n):
-        for j in range(i + 1, n):
-            adjacent = j == i + 1 or (i == 0 and j == n - 1)
-            if _segments_meet(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n],
-                              adjacent, 1e-12 * scale * scale):
-                raise InputError(field, f"edges {i + 1} and {j + 1} meet",
-                                 "a simple outline (edges meet only at shared vertices)",
-                                 "self-intersecting outline")
+    hit = _edges_meeting(pts, 1e-12 * scale * scale)
+    if hit is not None:
+        raise InputError(field, f"edges {hit[0] + 1} and {hit[1] + 1} meet",
+                         "a simple outline (edges meet only at shared vertices)",
+                         "self-intersecting outline")
 
 
-def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+def _edges_meeting(pts: np.ndarray, tol: float) -> tuple[int, int] | None:
+    """First pair of edges (i < j) sharing a point other than an adjacent pair's common
+    vertex, or None. All pairs at once: (n, n) arrays, edge i in rows, edge j in columns;
+    ``tol`` is the tolerance of the orientation determinants (m^2)."""
+    n = len(pts)
+    p1, p2 = pts, np.roll(pts, -1, axis=0)
 
+    def side(b: np.ndarray) -> np.ndarray:
+        """Orientation of the points ``b`` of edge i relative to edge j."""
+        return (p2[None, :, 0] - p1[None, :, 0]) * (b[:, None, 1] - p1[None, :, 1]) \
+            - (p2[None, :, 1] - p1[None, :, 1]) * (b[:, None, 0] - p1[None, :, 0])
 
-def _segments_meet(p1: np.ndarray, p2: np.ndarray, q1: np.ndarray, q2: np.ndarray,
-                   adjacent: bool, tol: float) -> bool:
-    """Do segments p1p2 and q1q2 share a point (other than an adjacent pair's vertex)?"""
-    d1, d2 = _cross(q1, q2, p1), _cross(q1, q2, p2)
-    d3, d4 = _cross(p1, p2, q1), _cross(p1, p2, q2)
-    if adjacent:
-        # They share a vertex; they also meet elsewhere only if collinear and folding back.
-        shared = p2 if np.array_equal(p2, q1) else p1
-        a = p1 if shared is p2 else p2
-        c = q2 if shared is p2 else q1
-        return abs(_cross(shared, a, c)) <= tol and float(
-            np.dot(a - shared, c - shared)) > 0.0
-    if ((d1 > tol and d2 < -tol) or (d1 < -tol and d2 > tol)) and \
-            ((d3 > tol and d4 < -tol) or (d3 < -tol and d4 > tol)):
-        return True
+    def on(b: np.ndarray, d: np.ndarray) -> np.ndarray:
+        """Is the point ``b`` of edge i on the segment of edge j?"""
+        lo, hi = np.minimum(p1, p2), np.maximum(p1, p2)
+        return (np.abs(d) <= tol) & (lo[None, :, 0] <= b[:, None, 0]) \
+            & (b[:, None, 0] <= hi[None, :, 0]) & (lo[None, :, 1] <= b[:, None, 1]) \
+            & (b[:, None, 1] <= hi[None, :, 1])
 
-    def on(a: np.ndarray, b: np.ndarray, c: np.ndarray, dv: float) -> bool:
-        return abs(dv) <= tol and min(a[0], b[0]) <= c[0] <= max(a[0], b[0]) \
-            and min(a[1], b[1]) <= c[1] <= max(a[1], b[1])
-
-    return on(q1, q2, p1, d1) or on(q1, q2, p2, d2) or on(p1, p2, q1, d3) \
-        or on(p1, p2, q2, d4)
+    d1, d2 = side(p1), side(p2)
+    d3, d4 = d1.T, d2.T                       # edge j's ends relative to edge i
+    proper = (((d1 > tol) & (d2 < -tol)) | ((d1 < -tol) & (d2 > tol))) \
+        & (((d3 > tol) & (d4 < -tol)) | ((d3 < -tol) & (d4 > tol)))
+    touch = on(p1, d1) | on(p2, d2)
+    k = np.arange(n)
+    bad = proper | touch | touch.T
+    bad[k, k] = False
+    bad[k, (k + 1) % n] = False               # adjacent: they share a vertex ...
+    bad[(k + 1) % n, k] = False
+    e, nxt = p2 - p1, np.roll(p2 - p1, -1, axis=0)
+    fold = (np.abs(e[:, 0] * nxt[:, 1] - e[:, 1] * nxt[:, 0]) <= tol) \
+        & (np.einsum("ij,ij->i", e, nxt) < 0.0)
+    bad[k, (k + 1) % n] |= fold               # ... and meet beyond it only folding back
+    bad = np.triu(bad | bad.T, 1)
+    if not bad.any():
+        return None
+    first = int(np.argmax(bad.ravel()))
+    return first // n, first % n
 
 
 # --- exact properties ---------------------------------------------------------------

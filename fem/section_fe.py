@@ -187,16 +187,101 @@ def reflex_vertices(outline: np.ndarray) -> np.ndarray:
     return pts[u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] < 0.0]
 
 
+def _inside(q: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd ray test: which points ``q`` (m, 2) are inside the polygon (n, 2)?"""
+    a, b = poly, np.roll(poly, -1, axis=0)
+    x, y = q[:, :1], q[:, 1:]
+    crosses = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xs = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return np.count_nonzero(crosses & (x < xs), axis=1) % 2 == 1
+
+
+def _areas(p: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Signed areas of the triangles ``t`` (m, 3) of the points ``p``."""
+    a, b, c = p[t[:, 0]], p[t[:, 1]], p[t[:, 2]]
+    return 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
+                  - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+
+
+def _edge_distance(q: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Distance of each point ``q`` (m, 2) to the polygon's outline."""
+    a, e = poly, np.roll(poly, -1, axis=0) - poly
+    rel = q[:, None, :] - a[None, :, :]
+    s = np.clip(np.einsum("mnk,nk->mn", rel, e) / np.einsum("nk,nk->n", e, e), 0.0, 1.0)
+    return np.min(np.linalg.norm(rel - s[..., None] * e[None], axis=2), axis=1)
+
+
+def lattice_triangulation(outline: np.ndarray, spacing_m: float
+                          ) -> tuple[np.ndarray, np.ndarray] | None:
+    """Delaunay triangulation of the outline's vertices (edges split to ``spacing_m``)
+    and a triangular lattice inside, kept at least half a spacing off the outline.
+
+    Returns ``(points, triangles)`` (CCW) when it conforms to the polygon (every outline
+    segment an edge, the area exact), else None: the fallback is the ear-clipped mesh.
+    """
+    from scipy.spatial import Delaunay
+
+    pts = np.asarray(outline, dtype=float)
+    bnd = _split_edges(pts, spacing_m)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    dy = spacing_m * math.sqrt(3.0) / 2.0
+    rows = []
+    for k in range(1, math.ceil((hi[1] - lo[1]) / dy)):
+        x = np.arange(lo[0] + (k % 2) * spacing_m / 2, hi[0], spacing_m)
+        rows.append(np.c_[x, np.full_like(x, lo[1] + k * dy)])
+    grid = np.vstack(rows) if rows else np.empty((0, 2))
+    if len(grid):
+        grid = grid[_inside(grid, pts)]
+        grid = grid[_edge_distance(grid, pts) > 0.5 * spacing_m]
+    allp = np.vstack([bnd, grid])
+    tri = Delaunay(allp).simplices
+    area = _areas(allp, tri)
+    tri[area < 0] = tri[area < 0][:, ::-1]
+    scale = float(np.ptp(pts, axis=0).max())
+    keep = (np.abs(area) > 1e-12 * scale**2) & _inside(allp[tri].mean(axis=1), pts)
+    tri, area = tri[keep], float(np.abs(area[keep]).sum())
+    edges = {tuple(sorted(e)) for t in tri for e in ((t[0], t[1]), (t[1], t[2]),
+                                                       (t[2], t[0]))}
+    n = len(bnd)
+    conforms = all(tuple(sorted((i, (i + 1) % n))) in edges for i in range(n))
+    if not conforms or abs(area / abs(polygon_properties(pts).area_m2) - 1.0) > 1e-10:
+        return None
+    return allp, tri
+
+
+#: Coarse ear-clipped meshes whose worst triangle is below this shape quality are
+#: replaced by the lattice mesh (:func:`lattice_triangulation`).
+QUALITY_MIN = 0.3
+#: Outlines with more vertices go to the lattice mesh first (ear clipping is O(n^2)).
+EAR_CLIP_MAX_VERTICES = 48
+
+
 def mesh_polygon(outline: np.ndarray, h_m: float, grade_levels: int = 0) -> Any:
     """``skfem.MeshTri`` of the polygon, refined uniformly until edges are <= ``h_m``,
     then ``grade_levels`` times locally around each re-entrant corner (the elements
-    within ``h 2^-k`` of it at level k: the element size falls as the distance)."""
+    within ``h 2^-k`` of it at level k: the element size falls as the distance).
+
+    The coarse mesh is the ear-clipped, Delaunay-flipped polygon; when that has slivers
+    (quality < ``QUALITY_MIN``: many short outline edges, a small bevel) or the outline
+    has more than ``EAR_CLIP_MAX_VERTICES`` vertices, a lattice mesh of spacing ``0.6 h``
+    instead (the ear-clipped one if the lattice does not conform).
+    """
     from skfem import MeshTri
 
     if not (isinstance(h_m, (int, float)) and math.isfinite(h_m) and h_m > 0):
         raise InputError("h_m", h_m, "a positive element size (m)")
-    p, t = triangulate_polygon(outline)
-    mesh = MeshTri(p.T.copy(), t.T.copy())
+    outline = np.asarray(outline, dtype=float)
+    check_simple_polygon(outline, "outline")
+    coarse = None
+    if len(outline) > EAR_CLIP_MAX_VERTICES:
+        coarse = lattice_triangulation(outline, 0.6 * h_m)
+    if coarse is None:
+        p, t = triangulate_polygon(outline)
+        if np.min(_quality(p[t[:, 0]], p[t[:, 1]], p[t[:, 2]])) < QUALITY_MIN:
+            coarse = lattice_triangulation(outline, 0.6 * h_m)
+        coarse = coarse or (p, t)
+    mesh = MeshTri(coarse[0].T.copy(), coarse[1].T.copy())
     while _max_edge(mesh) > h_m:
         mesh = mesh.refined()
     corners = reflex_vertices(outline)

@@ -147,6 +147,10 @@ def test_polygon_clockwise_and_closed_forms_are_the_same_section():
      "self-intersecting"),
     ({"shape": "polygon", "points_m": [(0, 0), (D, 0), (D, B), (0, B), (D / 2, 0)]},
      "Section.points_m", "self-intersecting"),
+    # two lobes touching at one point (a vertex repeated, not consecutively)
+    ({"shape": "polygon", "points_m": [(0, 0), (D, 0), (D / 2, B / 2), (D, B), (0, B),
+                                       (D / 2, B / 2)]}, "Section.points_m",
+     "self-intersecting"),
     # a flat outline (zero area) doubles back on itself
     ({"shape": "polygon", "points_m": [(0, 0), (D / 2, B / 2), (D, B)]}, "Section.points_m",
      "self-intersecting"),

@@ -73,12 +73,13 @@ def test_ellipse_error_is_the_geometric_error_of_the_inscribed_polygon():
     errs = []
     for n in (16, 32):
         th = 2 * math.pi * np.arange(n) / n
-        res = solve_section(np.c_[a * np.cos(th), b * np.sin(th)])
+        res = solve_section(np.c_[a * np.cos(th), b * np.sin(th)], h_m=b / 12)
         err = res.torsion_constant_m4 / exact - 1.0
         delta = 1.0 - math.sin(2 * math.pi / n) / (2 * math.pi / n)
         assert err == pytest.approx(-2.0 * delta, rel=0.03)
         assert res.torsion_bracket_rel < 0.01 * abs(err)
-        assert abs(res.shear_centre_r_m) < 1e-6 * a and abs(res.shear_centre_z_m) < 1e-6 * b
+        # on the centre up to the discretisation error (the meshes are not symmetric)
+        assert abs(res.shear_centre_r_m) < 1e-5 * a and abs(res.shear_centre_z_m) < 1e-5 * b
         errs.append(err)
     assert math.log2(errs[0] / errs[1]) == pytest.approx(2.0, abs=0.05)
 
@@ -179,3 +180,24 @@ def test_graded_mesh_at_the_re_entrant_corner_and_mirror_symmetry():
     assert bottom.torsion_constant_m4 == pytest.approx(graded.torsion_constant_m4, rel=1e-12)
     assert bottom.shear_centre_r_m == pytest.approx(graded.shear_centre_r_m, rel=1e-9)
     assert bottom.shear_centre_z_m == pytest.approx(B - graded.shear_centre_z_m, rel=1e-9)
+
+
+def test_many_vertex_outlines_take_the_lattice_mesh():
+    """A measured outline has many short edges: the rectangle as a 274-vertex polygon is
+    meshed by the interior lattice (no slivers) and still brackets the series; a 20 um
+    barrel face sampled at 200 points lowers J by the removed material only."""
+    sides = [np.c_[np.linspace(0, D, 80)[:-1], np.zeros(79)],
+             np.c_[np.full(59, D), np.linspace(0, B, 60)[:-1]],
+             np.c_[np.linspace(D, 0, 80)[:-1], np.full(79, B)],
+             np.c_[np.zeros(59), np.linspace(B, 0, 60)[:-1]]]
+    many = np.vstack(sides)
+    res = solve_section(many)
+    series = rectangle_torsion_constant(D, B)
+    assert res.torsion_lower_bound_m4 < series < res.torsion_constant_m4
+    assert res.torsion_bracket_rel < 2e-5 and res.provenance["n_elements"] < 3000
+    z = np.linspace(0.0, B, 200)
+    face = np.c_[D - 20e-6 * (2 * z / B - 1) ** 2, z]
+    barrel = solve_section(np.vstack([[0.0, 0.0], face, [0.0, B]]))
+    assert barrel.torsion_constant_m4 < res.torsion_lower_bound_m4
+    assert barrel.torsion_constant_m4 == pytest.approx(series, rel=3e-3)
+    assert barrel.shear_centre_z_m == pytest.approx(B / 2, abs=1e-6 * B)
