@@ -8,7 +8,7 @@ Modules: :mod:`fem.beam` (curved-beam FE), :mod:`fem.solid` (3-D model and drive
 :mod:`fem.solid_mesh`, :mod:`fem.solid_element`, :mod:`fem.solid_sections`;
 :mod:`fem.eigen` (free-free eigensolver shared by both), :mod:`fem.basis`,
 :mod:`fem.convergence`, :mod:`fem.export`; :mod:`fem.section_fe` (2-D FE of the
-cross-section: torsion constant, shear centre).
+cross-section: torsion constant, shear centre) with its mesher :mod:`fem.section_mesh`.
 """
 
 from __future__ import annotations

@@ -7,9 +7,11 @@ import math
 import numpy as np
 import pytest
 
+from analytic.errors import InputError
 from analytic.ring import rectangle_torsion_constant
 from analytic.section import Section, section_outline
-from fem.section_fe import mesh_polygon, solve_section, triangulate_polygon
+from fem.section_fe import solve_section
+from fem.section_mesh import mesh_polygon, triangulate_polygon
 
 D, B = 3.5e-3, 1.15e-3          # the V12 ring (paper Table 4)
 
@@ -201,3 +203,15 @@ def test_many_vertex_outlines_take_the_lattice_mesh():
     assert barrel.torsion_constant_m4 < res.torsion_lower_bound_m4
     assert barrel.torsion_constant_m4 == pytest.approx(series, rel=3e-3)
     assert barrel.shear_centre_z_m == pytest.approx(B / 2, abs=1e-6 * B)
+
+
+def test_outline_argument_is_checked_and_oriented():
+    ccw = solve_section(_rect(D, B), h_m=B / 4)
+    cw = solve_section(_rect(D, B)[::-1], h_m=B / 4)
+    assert cw.torsion_constant_m4 == pytest.approx(ccw.torsion_constant_m4, rel=1e-12)
+    assert cw.properties.area_m2 == pytest.approx(D * B, rel=1e-14)
+    for bad in ([[0, 0], [1, 1]], [[0, 0], [1, np.nan], [0, 1]], "square",
+                [[0, 0], [1, 1], [1, 0], [0, 1]]):
+        with pytest.raises(InputError) as exc:
+            solve_section(bad)
+        assert exc.value.field == "outline"
