@@ -143,8 +143,23 @@ def _as_outline(outline: Any) -> np.ndarray:
     return pts if polygon_properties(pts).area_m2 > 0 else pts[::-1].copy()
 
 
+def _solve_on(mesh: Any, props: SectionProperties) -> dict[str, float]:
+    """Warping and Prandtl solves on one mesh: J bounds, shear-centre offsets, FE area."""
+    from skfem import Basis, ElementTriP2, condense, solve
+
+    basis = Basis(mesh, ElementTriP2())
+    k, f, one, rv, zv = _forms(basis, props.centroid_r_m, props.centroid_z_m)
+    psi = _warping(k, f, one)
+    phi = solve(*condense(k, 2.0 * one, D=basis.get_dofs()))          # eq. (9)
+    r_p, z_p = _shear_centre(props, float(rv @ psi), float(zv @ psi))
+    return {"j_warp": props.polar_moment_m4 - float(psi @ (k @ psi)),  # eq. (8)
+            "j_prandtl": 2.0 * float(one @ phi), "r_p": r_p, "z_p": z_p,
+            "area": float(one.sum()), "n_dofs": int(basis.N)}
+
+
 def solve_section(outline: np.ndarray, *, h_m: float | None = None,
-                  grade_levels: int = GRADE_LEVELS) -> SectionFEResult:
+                  grade_levels: int = GRADE_LEVELS,
+                  coarse_check: bool = True) -> SectionFEResult:
     """Torsion constant (warping and Prandtl bounds) and shear centre of a polygon.
 
     Parameters
@@ -156,9 +171,11 @@ def solve_section(outline: np.ndarray, *, h_m: float | None = None,
         Largest element edge (m); default ``DEFAULT_H_FRACTION`` x the smaller extent.
     grade_levels : int
         Local refinements around re-entrant corners (:func:`mesh_polygon`); 0: uniform.
+    coarse_check : bool
+        Also solve on a mesh of ``2 h`` (a quarter of the cost): the shear centre's
+        change between the two, ``provenance["shear_centre_change_m"]``, estimates its
+        discretisation error (the torsion constant has its bracket).
     """
-    from skfem import Basis, ElementTriP2, condense, solve
-
     t0 = time.perf_counter()
     pts = _as_outline(outline)
     props = polygon_properties(pts)
@@ -166,22 +183,22 @@ def solve_section(outline: np.ndarray, *, h_m: float | None = None,
         h_m = DEFAULT_H_FRACTION * float(np.ptp(pts, axis=0).min())
     grade_levels = check_count("grade_levels", grade_levels, 0, 12)
     mesh = mesh_polygon(pts, h_m, grade_levels)
-    basis = Basis(mesh, ElementTriP2())
-    k, f, one, rv, zv = _forms(basis, props.centroid_r_m, props.centroid_z_m)
-    psi = _warping(k, f, one)
-    j_warp = props.polar_moment_m4 - float(psi @ (k @ psi))          # eq. (8)
-    phi = solve(*condense(k, 2.0 * one, D=basis.get_dofs()))          # eq. (9)
-    j_prandtl = 2.0 * float(one @ phi)
-    r_p, z_p = _shear_centre(props, float(rv @ psi), float(zv @ psi))
-    area_fe = float(one.sum())
+    fine = _solve_on(mesh, props)
+    prov: dict[str, Any] = {
+        "method": "fe-section (scikit-fem)", "n_elements": int(mesh.t.shape[1]),
+        "n_dofs": fine["n_dofs"], "h_max_m": max_edge(mesh),
+        "re_entrant_corners": len(reflex_vertices(pts)),
+        "area_fe_rel_error": fine["area"] / props.area_m2 - 1.0}
+    if coarse_check:
+        coarse = _solve_on(mesh_polygon(pts, 2.0 * h_m, grade_levels), props)
+        prov["shear_centre_change_m"] = float(np.hypot(fine["r_p"] - coarse["r_p"],
+                                                       fine["z_p"] - coarse["z_p"]))
+        prov["torsion_change_rel"] = fine["j_warp"] / coarse["j_warp"] - 1.0
+    prov["elapsed_s"] = time.perf_counter() - t0
     return SectionFEResult(
-        torsion_constant_m4=j_warp, torsion_lower_bound_m4=j_prandtl,
-        shear_centre_r_m=props.centroid_r_m + r_p, shear_centre_z_m=props.centroid_z_m + z_p,
-        properties=props,
+        torsion_constant_m4=fine["j_warp"], torsion_lower_bound_m4=fine["j_prandtl"],
+        shear_centre_r_m=props.centroid_r_m + fine["r_p"],
+        shear_centre_z_m=props.centroid_z_m + fine["z_p"], properties=props,
         settings={"h_m": float(h_m), "grade_levels": grade_levels,
-                  "element": "P2 (quadratic triangle)"},
-        provenance={"method": "fe-section (scikit-fem)", "n_elements": int(mesh.t.shape[1]),
-                    "n_dofs": int(basis.N), "h_max_m": max_edge(mesh),
-                    "re_entrant_corners": len(reflex_vertices(pts)),
-                    "area_fe_rel_error": area_fe / props.area_m2 - 1.0,
-                    "elapsed_s": time.perf_counter() - t0})
+                  "coarse_check": bool(coarse_check), "element": "P2 (quadratic triangle)"},
+        provenance=prov)

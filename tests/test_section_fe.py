@@ -215,3 +215,16 @@ def test_outline_argument_is_checked_and_oriented():
         with pytest.raises(InputError) as exc:
             solve_section(bad)
         assert exc.value.field == "outline"
+
+
+def test_shear_centre_change_estimates_its_error():
+    """The change of the shear centre between meshes h and 2 h (``coarse_check``) is at
+    least the error of the h-mesh value against a 4x finer mesh (bevelled ring, whose
+    shear centre is off both axes)."""
+    out = section_outline(Section("inner-bevel", bevel_m=0.5e-3, corner="top"), D, B)
+    res = solve_section(out, h_m=B / 4)
+    ref = solve_section(out, h_m=B / 16, coarse_check=False)
+    err = math.hypot(res.shear_centre_r_m - ref.shear_centre_r_m,
+                     res.shear_centre_z_m - ref.shear_centre_z_m)
+    assert 0.0 < err <= res.provenance["shear_centre_change_m"] < 1e-3 * B
+    assert "shear_centre_change_m" not in ref.provenance

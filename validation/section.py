@@ -149,7 +149,8 @@ def format_section(doc: dict[str, Any]) -> str:
     fe = doc["fe"]
     lines.append(f"  2-D FE: {fe['n_elements']} P2 triangles, {fe['n_dofs']} dofs; J is "
                  f"between the Prandtl {doc['torsion_lower_bound_m4']:.6e} and warping "
-                 "value (bracket above)")
+                 "value (bracket above); the shear centre moved "
+                 f"{fe['shear_centre_change_m']:.1e} m from a mesh of twice the size")
     if "files" in doc:
         lines.append("wrote " + ", ".join(doc["files"]))
     return "\n".join(lines)
