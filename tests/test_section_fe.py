@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from analytic.errors import InputError
 from analytic.ring import rectangle_torsion_constant
@@ -228,3 +230,24 @@ def test_shear_centre_change_estimates_its_error():
                      res.shear_centre_z_m - ref.shear_centre_z_m)
     assert 0.0 < err <= res.provenance["shear_centre_change_m"] < 1e-3 * B
     assert "shear_centre_change_m" not in ref.provenance
+
+
+@settings(max_examples=25, deadline=None)
+@given(radii=st.lists(st.floats(0.3, 1.0), min_size=5, max_size=60),
+       phase=st.floats(0.0, 2 * math.pi))
+def test_any_star_polygon_is_meshed_exactly(radii, phase):
+    """Random star-shaped outlines (concave, up to 60 vertices: both mesher paths): no
+    flat triangle, and the triangles' areas add up to the polygon's exactly (so none
+    overlaps or leaves a gap: they are all inside the outline by construction)."""
+    n = len(radii)
+    th = phase + 2 * math.pi * np.arange(n) / n
+    out = np.c_[np.asarray(radii) * np.cos(th), np.asarray(radii) * np.sin(th)] * 1e-3
+    mesh = mesh_polygon(out, 0.2e-3)
+    p = mesh.p.T
+    a, b, c = (p[mesh.t[k]] for k in range(3))
+    areas = 0.5 * np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1])
+                         - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+    assert np.all(areas > 1e-9 * areas.max())
+    exact = 0.5 * np.sum(out[:, 0] * np.roll(out[:, 1], -1) - np.roll(out[:, 0], -1) * out[:, 1])
+    assert areas.sum() == pytest.approx(exact, rel=1e-12)
+    assert len(mesh.boundary_facets()) >= n          # every outline edge on the boundary
