@@ -151,3 +151,19 @@ def test_section_errors_from_python_name_the_field():
         parse_case({"ring": {"section": {"shape": "inner-step", "step_radial_m": 1e-3,
                                          "step_axial_m": 1e-4, "corner": "left"}}})
     assert exc.value.field == "ring.section.corner"
+
+
+def test_python_entry_points_refuse_a_non_rectangular_section():
+    """run_case (and so the sweep) and modes_command refuse what the CLI refuses."""
+    import dataclasses
+
+    from analytic.section import Section
+    from validation import run_case
+    from validation.modes import modes_command
+
+    case = dataclasses.replace(builtin_case(), section=Section(shape="keystone",
+                                                               taper_deg=4.0))
+    with pytest.raises(InputError, match=r"ring\.section\.shape"):
+        run_case(case, step_deg=5.0)
+    with pytest.raises(InputError, match=r"ring\.section\.shape"):
+        modes_command(case, method="analytic")

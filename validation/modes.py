@@ -46,7 +46,9 @@ def modes_command(case: Any, *, method: str, plane: str = "both", n_modes: int =
     files (``modes_METHOD.npz``, ``.json``, and ``.vtu`` for fe-solid) appear together.
     """
     from validation.outputs import check_files_dir
+    from validation.section import require_rectangular_section
 
+    require_rectangular_section(case, "modes")
     check_modes_request(case, method=method, plane=plane, n_modes=n_modes,
                         twist_inertia=twist_inertia, rotary_inertia=rotary_inertia,
                         convergence=convergence)

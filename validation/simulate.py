@@ -102,7 +102,10 @@ def run_model(case: Any, op: Any, *, model: str = "rigid", basis: str = "analyti
     """One cycle of the ``model`` ring at ``op``; the elastic models use a modal basis
     computed by ``basis`` (or the given ``modal_basis``)."""
     from tribology.cycle import run_cycle
+    from validation.section import require_rectangular_section
 
+    # the Python entry points (run_case, sweep) refuse what the CLI refuses
+    require_rectangular_section(case, "simulate")
     if model not in MODELS:
         raise InputError("model", model, "one of: " + ", ".join(MODELS))
     if not (0.0 < step_deg <= 5.0):
