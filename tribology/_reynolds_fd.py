@@ -26,7 +26,10 @@ T = TypeVar("T")
 
 
 class System:
-    """Residual ``F = L(p)`` and its Jacobian on interior nodes (n_y, n_x - 2)."""
+    """Residual ``F = L(p)`` and its Jacobian on interior nodes (n_y, n_x - 2).
+
+    ``u``: the sliding speed, a float or one per line (shape ``(n_y,)``).
+    """
 
     __slots__ = ("dx2", "dy2", "fluid", "h", "h3", "hd", "ny", "periodic", "ux", "x3")
 
@@ -34,7 +37,8 @@ class System:
         self.h, self.hd, self.fluid = h, hd, fluid
         self.h3 = h * h * h
         self.dx2 = dx * dx
-        self.ux = 3.0 * u / dx        # 6 U / (2 dx)
+        # 6 U / (2 dx); a per-line U (n_y,) becomes a column that scales each line
+        self.ux = 3.0 * u / dx if np.ndim(u) == 0 else 3.0 * np.asarray(u)[:, None] / dx
         self.ny = h.shape[0]
         self.dy2 = (dy * dy) if (self.ny > 1 and dy) else None
         self.periodic = periodic

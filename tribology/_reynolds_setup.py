@@ -37,6 +37,25 @@ def validate_grid(h, hdot, dx_m) -> tuple[np.ndarray, np.ndarray, bool]:
     return h2, hd, one_d
 
 
+def sliding_speed(u_m_s, n_y: int) -> float | np.ndarray:
+    """``U`` (m/s) as the solvers take it: a float, or an ``(n_y,)`` array, one per line.
+
+    A scalar stays a Python float (the arithmetic of a single-speed solve is unchanged
+    to the last bit); an array must have shape ``(n_y,)`` (one speed per circumferential
+    line) and be finite.
+    """
+    if np.ndim(u_m_s) == 0:
+        u = float(u_m_s)
+        if not math.isfinite(u):
+            raise InputError("sliding_speed_m_s", u, "a finite speed (m/s)")
+        return u
+    u = np.asarray(u_m_s, dtype=float)
+    if u.shape != (n_y,) or not np.all(np.isfinite(u)):
+        raise InputError("sliding_speed_m_s", f"array of shape {u.shape}",
+                         f"a finite float or an array of shape ({n_y},), one per line")
+    return u
+
+
 def check_dy(n_y: int, dy_m: float | None) -> None:
     """A circumferential spacing ``dy_m > 0`` is needed for a film of ``n_y > 1`` rows."""
     if n_y > 1 and not (dy_m and dy_m > 0):

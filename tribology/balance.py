@@ -26,7 +26,12 @@ from tribology._reynolds_fd import (
     linear_rtol,
     pressure_scale_pa,
 )
-from tribology._reynolds_setup import CoarseGrid, cavitation_pressure, start_field
+from tribology._reynolds_setup import (
+    CoarseGrid,
+    cavitation_pressure,
+    sliding_speed,
+    start_field,
+)
 from tribology.fluids import Fluid
 from tribology.reynolds import ReynoldsSolution, solve_reynolds
 
@@ -78,7 +83,7 @@ def _asperity_loads(asperity, lumped, hm, h, m_min_rows, dx, width):
 
 
 def solve_balance(profile_m: np.ndarray, *, target_load_n_m: float, h_m_guess_m: float,
-                  dx_m: float, sliding_speed_m_s: float, p_lower_pa: float,
+                  dx_m: float, sliding_speed_m_s: float | np.ndarray, p_lower_pa: float,
                   p_upper_pa: float, fluid: Fluid, h_m_prev_m: float | None = None,
                   dt_s: float | None = None, extra_dhdt_m_s: np.ndarray | float = 0.0,
                   asperity: AsperityModel | None = None, asperity_lumped: bool = False,
@@ -101,6 +106,9 @@ def solve_balance(profile_m: np.ndarray, *, target_load_n_m: float, h_m_guess_m:
     ----------
     profile_m : ndarray, shape (n_x,) or (n_y, n_x)
         ``s(x) - w`` at the nodes (m).
+    sliding_speed_m_s : float or ndarray, shape (n_y,)
+        ``U`` (m/s), one for the film or one per station (line), as in
+        :func:`~tribology.reynolds.solve_reynolds`.
     target_load_n_m : float
         Radial load per unit circumferential length to carry (N/m), station average.
     h_m_guess_m : float
@@ -122,11 +130,13 @@ def solve_balance(profile_m: np.ndarray, *, target_load_n_m: float, h_m_guess_m:
     -------
     BalanceSolution
     """
+    n_y = np.atleast_2d(np.asarray(profile_m)).shape[0]
     film = _Film.build(profile_m, dx_m=dx_m, h_m_prev_m=h_m_prev_m, dt_s=dt_s,
                        extra_dhdt_m_s=extra_dhdt_m_s, asperity=asperity,
                        asperity_lumped=asperity_lumped, target_load_n_m=target_load_n_m,
                        load_scale_n_m=load_scale_n_m, reynolds_kw=dict(
-                           dx_m=dx_m, sliding_speed_m_s=sliding_speed_m_s,
+                           dx_m=dx_m,
+                           sliding_speed_m_s=sliding_speed(sliding_speed_m_s, n_y),
                            p_lower_pa=p_lower_pa, p_upper_pa=p_upper_pa, fluid=fluid,
                            cavitation_pressure_pa=cavitation_pressure_pa, dy_m=dy_m,
                            periodic_y=periodic_y, linear_solver=linear_solver))
@@ -255,14 +265,19 @@ class _CoupledNewton:
         self.dhd = np.full((ny, nx - 2), film.inv_dt_s_inv)
         self.rhs = np.empty((ny, nx - 2, 2))
 
-    def evaluate(self, hm: float) -> _BalanceTrial:
+    def _residual(self, h: np.ndarray, hm: float):
+        """``(L(p), Jacobian, gap, active set, relative residual)`` at film ``h``."""
         film, kw, p, p_int = self.film, self.film.reynolds_kw, self.p, self.p_int
-        h = film.profile_m + hm
         sysm = System(h, film.squeeze_m_s(hm), film.dx_m, kw["dy_m"],
-                      float(kw["sliding_speed_m_s"]), kw["fluid"], kw["periodic_y"])
+                      kw["sliding_speed_m_s"], kw["fluid"], kw["periodic_y"])
         f, c, jac = sysm.eval(p, want_jac=True, dhdot_dh=self.dhd)
         gap, active, m = active_set(f, c, p_int, self.p_cav)
-        resid_p = m / pressure_scale_pa(*self.p_edges, self.p_cav, p_int)
+        return f, jac, gap, active, m / pressure_scale_pa(*self.p_edges, self.p_cav, p_int)
+
+    def evaluate(self, hm: float) -> _BalanceTrial:
+        film, p = self.film, self.p
+        h = film.profile_m + hm
+        f, jac, gap, active, resid_p = self._residual(h, hm)
         wh = mean_trapz_rows(p, film.dx_m)
         wa, dwa, pa = film.asperity_loads(hm, h)
         g = wh + wa - film.target_load_n_m
@@ -287,9 +302,9 @@ class _CoupledNewton:
     def _step(self, cur: _BalanceTrial) -> tuple[_BalanceTrial | None, float]:
         """Damped Newton step from ``cur``: the new iterate (None: failed) and its ``h_m``."""
         film, rhs, ny = self.film, self.rhs, self.p.shape[0]
-        newton = Newton(cur.jac, cur.active, film.reynolds_kw["linear_solver"])
         rhs[..., 0] = np.where(cur.active, -cur.gap, -cur.f)
         rhs[..., 1] = np.where(cur.active, 0.0, cur.jac["fh"])
+        newton = Newton(cur.jac, cur.active, film.reynolds_kw["linear_solver"])
         y = newton.solve(rhs, rtol=linear_rtol(cur.merit))
         wy1 = film.dx_m * float(y[..., 0].sum()) / ny
         wy2 = film.dx_m * float(y[..., 1].sum()) / ny

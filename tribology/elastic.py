@@ -72,10 +72,10 @@ per-unit-length station means x bore circumference (liner side) or integrals ove
 ring arc (groove). Line loads along the ring are taken per unit length of the centroid line
 and of the liner alike (thin ring, ``R_bore / R = 0.9996``).
 
-Limitations (documented, with the quantity that shows them in the result): the Reynolds
-solver takes one sliding speed per solve, so the station mean of ``U`` is used for the
-film and its spread is recorded (``sliding_speed_spread_m_s``; zero unless the axial
-motion varies around the ring); the land films are parallel (eq. 47; twist does not wedge
+Each station's film and friction use its own sliding speed ``U_j``
+(``ElasticOptions.per_station_sliding_speed``; its spread about the station mean is
+recorded, ``sliding_speed_spread_m_s``). Limitations (documented, with the quantity that
+shows them in the result): the land films are parallel (eq. 47; twist does not wedge
 them, so eq. 48's sliding term vanishes); the in-plane rigid translations are not
 integrated, so a load pattern with a first harmonic (net lateral force) is not balanced
 (the same holds for the first harmonic that a distorted bore's film load has over the
@@ -160,6 +160,12 @@ class ElasticOptions:
                                           "(s cos beta - x sin beta, text after eq. 32)")
     axial_sliding: bool = param(True, doc="the ring's axial velocity in the groove adds to "
                                           "the sliding speed (full model)")
+    per_station_sliding_speed: bool = param(
+        True, doc="each station's film and friction use its own sliding speed U_j (the "
+                  "axial and twist velocities vary round the ring); False: the station "
+                  "mean of U for every station (one U per Reynolds solve, as before)",
+        source="ringdyn option (docs/elastic_model.md s.7); False reproduces the "
+               "station-mean results bit for bit")
     pressure_pattern: tuple[float, ...] = param(
         (), unit="-",
         doc="relative cosine harmonics a_k (k = 1, 2, ...) of the ring elastic pressure "

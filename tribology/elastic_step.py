@@ -117,7 +117,8 @@ class ElasticStepper:
             dy_m=engine.bore_radius_m * basis.alpha_rad / n if n > 1 else None,
             pattern=pressure_pattern(self.phi_rad, basis.alpha_rad, elastic.pressure_pattern),
             bore_offset_m=self.bore_offset_m, twist=full and elastic.twist_profile,
-            axial_sliding=full and elastic.axial_sliding, with_friction=full)
+            axial_sliding=full and elastic.axial_sliding, with_friction=full,
+            per_station_sliding_speed=elastic.per_station_sliding_speed)
         self.ip_block, self.oop_block = self._blocks(basis)
         self.n_modes_total = self.ip_block.n + self.oop_block.n
         self.h_lo0 = groove.start_lower_gap_m

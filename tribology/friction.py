@@ -79,8 +79,8 @@ class FrictionResult:
 
 
 def film_fraction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.ndarray, *,
-                  dx_m: float, sliding_speed_m_s: float, density_kg_m3: np.ndarray,
-                  viscosity_pa_s: np.ndarray) -> np.ndarray:
+                  dx_m: float, sliding_speed_m_s: float | np.ndarray,
+                  density_kg_m3: np.ndarray, viscosity_pa_s: np.ndarray) -> np.ndarray:
     """Lubricant film fraction ``theta`` (1 in full film, ``<= 1`` in a cavity).
 
     ``theta = q_in / (U rho h / 2)`` with ``q_in`` the mass flow per unit length through
@@ -93,25 +93,27 @@ def film_fraction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.nda
         Nodal fields of a Reynolds solution.
     dx_m : float
         Node spacing (m).
-    sliding_speed_m_s : float
-        ``U`` (m/s).
+    sliding_speed_m_s : float or ndarray, shape (n_y,)
+        ``U`` (m/s), one for all lines or one per line.
     """
     p = np.atleast_2d(pressure_pa)
     h = np.atleast_2d(film_m)
     cav = np.atleast_2d(cavitated)
     theta = np.ones(p.shape)
-    u = float(sliding_speed_m_s)
-    if u == 0.0 or not cav.any():
+    u = line_speeds(sliding_speed_m_s, p.shape[0])
+    if not np.any(u != 0.0) or not cav.any():
         return theta
     rho = np.atleast_2d(density_kg_m3)
     k = rho * h**3 / np.atleast_2d(viscosity_pa_s)
     kf = 0.5 * (k[:, 1:] + k[:, :-1])
     q = -kf * np.diff(p, axis=1) / (12.0 * dx_m) + 0.25 * u * (rho[:, 1:] * h[:, 1:]
                                                               + rho[:, :-1] * h[:, :-1])
-    if u < 0:   # march against x: mirror, so "upstream" is always the lower index
-        cav, q, rho_h = cav[:, ::-1], -q[:, ::-1], (rho * h)[:, ::-1]
-    else:
-        rho_h = rho * h
+    # lines with U < 0 march against x: mirror them, so "upstream" is the lower index
+    back = np.broadcast_to(u < 0, (p.shape[0], 1))
+    cav = np.where(back, cav[:, ::-1], cav)
+    q = np.where(back, -q[:, ::-1], q)
+    rho_h = rho * h
+    rho_h = np.where(back, rho_h[:, ::-1], rho_h)
     ny, nx = cav.shape
     start = cav.copy()
     start[:, 1:] &= ~cav[:, :-1]
@@ -121,13 +123,25 @@ def film_fraction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.nda
     idx = np.where(start, np.arange(nx)[None, :], 0)
     np.maximum.accumulate(idx, axis=1, out=idx)
     q_in = np.take_along_axis(q_node, idx, axis=1)
-    th = np.clip(q_in / (0.5 * abs(u) * rho_h), 0.0, 1.0)
-    theta_m = np.where(cav, th, 1.0)
-    return theta_m[:, ::-1] if u < 0 else theta_m
+    with np.errstate(divide="ignore", invalid="ignore"):   # U = 0 lines: theta = 1 below
+        th = np.clip(q_in / (0.5 * np.abs(u) * rho_h), 0.0, 1.0)
+    theta_m = np.where(cav & (u != 0.0), th, 1.0)
+    return np.where(back, theta_m[:, ::-1], theta_m)
+
+
+def line_speeds(sliding_speed_m_s: float | np.ndarray, n_lines: int) -> float | np.ndarray:
+    """``U`` (m/s) as a float or, one per line, as a column ``(n_lines, 1)``."""
+    if np.ndim(sliding_speed_m_s) == 0:
+        return float(sliding_speed_m_s)
+    u = np.asarray(sliding_speed_m_s, float)
+    if u.shape != (n_lines,):
+        raise InputError("sliding_speed_m_s", f"array of shape {u.shape}",
+                         f"a float or an array of shape ({n_lines},), one per line")
+    return u[:, None]
 
 
 def line_friction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.ndarray, *,
-                  dx_m: float, sliding_speed_m_s: float, density_kg_m3: np.ndarray,
+                  dx_m: float, sliding_speed_m_s: float | np.ndarray, density_kg_m3: np.ndarray,
                   viscosity_pa_s: np.ndarray, asperity_pressure_pa: np.ndarray | None = None,
                   contact_area_fraction: np.ndarray | None = None,
                   eyring_stress_pa: float = 0.0, boundary_shear_coefficient: float = 0.0,
@@ -135,7 +149,10 @@ def line_friction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.nda
                   ) -> dict[str, np.ndarray]:
     """Viscous + boundary friction per unit length of every line (station), eqs. 41-45.
 
-    Parameters are those of :func:`friction`. Returns arrays of shape ``(n_y,)`` (N/m):
+    Parameters are those of :func:`friction`; ``sliding_speed_m_s`` may also be an
+    ``(n_y,)`` array, one speed per line (e.g. per station of an elastic ring: each
+    line's Couette shear, film fraction and sign of the boundary friction use its own
+    ``U``). Returns arrays of shape ``(n_y,)`` (N/m):
     ``viscous`` (on ``surface``), ``liner_viscous``, ``ring_viscous``, ``boundary``,
     ``total``, and the face-averaged ``contact_area_fraction`` (-). The elastic models
     need the friction of each station; :func:`friction` averages these.
@@ -148,7 +165,7 @@ def line_friction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.nda
     h = np.atleast_2d(np.asarray(film_m, float))
     cav = np.atleast_2d(np.asarray(cavitated, bool))
     eta = np.atleast_2d(np.asarray(viscosity_pa_s, float))
-    u = float(sliding_speed_m_s)
+    u = line_speeds(sliding_speed_m_s, p.shape[0])
     dpdx = np.empty(p.shape)       # second-order central / one-sided differences
     dpdx[:, 1:-1] = (p[:, 2:] - p[:, :-2]) / (2.0 * dx_m)
     dpdx[:, 0] = (-3.0 * p[:, 0] + 4.0 * p[:, 1] - p[:, 2]) / (2.0 * dx_m)
@@ -157,7 +174,8 @@ def line_friction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.nda
     pois = 0.5 * h * dpdx
     couette = eta * u / h
     if cavity == "film-fraction":
-        couette = couette * film_fraction(p, h, cav, dx_m=dx_m, sliding_speed_m_s=u,
+        couette = couette * film_fraction(p, h, cav, dx_m=dx_m,
+                                          sliding_speed_m_s=sliding_speed_m_s,
                                           density_kg_m3=density_kg_m3, viscosity_pa_s=eta)
     elif cavity == "none":
         couette = np.where(cav, 0.0, couette)
@@ -168,11 +186,13 @@ def line_friction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.nda
     ring = trapz_rows((couette - pois) * wet, dx_m)
     fv = liner if surface == "liner" else ring
     fb = np.zeros(p.shape[0])
-    if u != 0.0 and (asperity_pressure_pa is not None or contact_area_fraction is not None):
+    if np.any(u != 0.0) and (asperity_pressure_pa is not None
+                             or contact_area_fraction is not None):
         pa = (np.zeros(p.shape) if asperity_pressure_pa is None
               else np.atleast_2d(np.asarray(asperity_pressure_pa, float)))
-        fb = math.copysign(1.0, u) * trapz_rows(
-            eyring_stress_pa * ac + boundary_shear_coefficient * pa, dx_m)
+        # sign(U) of each line, 0 where U = 0 (no boundary friction without sliding)
+        sign = math.copysign(1.0, u) if np.ndim(u) == 0 else np.sign(u[:, 0])
+        fb = sign * trapz_rows(eyring_stress_pa * ac + boundary_shear_coefficient * pa, dx_m)
     width = dx_m * (p.shape[1] - 1)
     return {"viscous": fv, "liner_viscous": liner, "ring_viscous": ring, "boundary": fb,
             "total": fv + fb, "contact_area_fraction": trapz_rows(ac, dx_m) / width}

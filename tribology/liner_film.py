@@ -91,7 +91,8 @@ class FilmState:
     motion: StationMotion
     face_axial_velocity_m_s: np.ndarray   # u' - (d/2) beta'
     station_sliding_speed_m_s: np.ndarray
-    sliding_speed_m_s: float              # station mean (the Reynolds solve's U)
+    sliding_speed_m_s: float              # station mean
+    line_sliding_speed_m_s: float | np.ndarray   # U of the solved lines (mean or U_j)
     hydrodynamic_n_m: np.ndarray          # W_h,j
     asperity_n_m: np.ndarray              # W_a,j
     asperity_pressure_pa: np.ndarray      # on the solved lines
@@ -125,13 +126,16 @@ class LinerFilm:
     twist, axial_sliding, with_friction : bool
         Twist rotates the profile; the ring's axial velocity adds to the sliding speed;
         every evaluation computes the station friction (the full model needs it).
+    per_station_sliding_speed : bool
+        Each station's film and friction with its own ``U_j``; False: the station mean.
     """
 
     def __init__(self, ring: Any, lubricant: Any, roughness: Any, liner: Any,
                  operating_point: Any, profile: Any, *, crankcase_pressure_pa: float,
                  n_x: int, options: Any, phi_rad: np.ndarray, dy_m: float | None,
                  pattern: np.ndarray, bore_offset_m: np.ndarray | None, twist: bool,
-                 axial_sliding: bool, with_friction: bool) -> None:
+                 axial_sliding: bool, with_friction: bool,
+                 per_station_sliding_speed: bool = False) -> None:
         b = ring.axial_width_m
         self.b, self.n_x, self.options, self.roughness = b, n_x, options, roughness
         self.x = np.linspace(-0.5 * b, 0.5 * b, n_x)
@@ -150,6 +154,7 @@ class LinerFilm:
         self.dy, self.pattern, self.delta = dy_m, pattern, bore_offset_m
         self.twist, self.axial_sliding = twist, axial_sliding
         self.with_friction = with_friction
+        self.per_station = per_station_sliding_speed
         self.evaluations = 0
         self.sensitivity_solves = 0
 
@@ -194,7 +199,22 @@ class LinerFilm:
                 and float(np.max(np.abs(extra - extra[:1]))) * (dt or 0.0) <= thr
                 and bool(np.all(self.pattern == self.pattern[0])))
 
-    def reynolds_kw(self, sliding_speed_m_s: float, edges: EdgePressures,
+    def _line_speeds(self, u_j: np.ndarray, u_bar: float,
+                     uniform: bool) -> tuple[bool, float | np.ndarray]:
+        """Whether the stations stay one line, and the ``U`` of the solved lines (m/s).
+
+        With per-station speeds the stations are one line only if their ``U_j`` agree to
+        ``load_tol`` of the speed scale (the load is ~ linear in ``U``); one line, or
+        the option off, takes the station mean, exactly as a single-speed solve.
+        """
+        if not self.per_station or self.n_stations == 1:
+            return uniform, u_bar
+        scale = max(abs(u_bar), 1e-3)
+        if uniform and float(np.max(np.abs(u_j - u_bar))) <= self.options.load_tol * scale:
+            return True, u_bar
+        return False, np.array(u_j, dtype=float)
+
+    def reynolds_kw(self, sliding_speed_m_s: float | np.ndarray, edges: EdgePressures,
                     uniform: bool) -> dict[str, Any]:
         """Arguments of the Reynolds solves of the station lines besides the film."""
         return dict(dx_m=self.dx, sliding_speed_m_s=sliding_speed_m_s, p_lower_pa=0.0,
@@ -219,7 +239,8 @@ class LinerFilm:
         u_bar = float(np.mean(u_j))
         target = float(np.mean(inputs.radial_load_n_m))
         transient = dt is not None
-        uniform = self._is_uniform(prof, extra, dt, h_m_prev_m)
+        uniform, u_lines = self._line_speeds(
+            u_j, u_bar, self._is_uniform(prof, extra, dt, h_m_prev_m))
         rows = slice(0, 1) if uniform else slice(None)
         if p_init is not None:
             p_init = p_init[rows] if p_init.shape[0] == n else p_init
@@ -229,7 +250,7 @@ class LinerFilm:
             extra_dhdt_m_s=extra[rows], asperity=self.asperity, asperity_lumped=self.lumped,
             p_init=p_init, load_tol=self.options.load_tol, tol=self.options.reynolds_tol,
             load_scale_n_m=max(abs(target), self.p_e * self.b),
-            **self.reynolds_kw(u_bar, inputs.edges, uniform))
+            **self.reynolds_kw(u_lines, inputs.edges, uniform))
         hm = bal.h_m_m
         h_r = prof[rows] + hm
         if not (bal.residual <= LOAD_RESIDUAL_LIMIT and h_r.min() > 0.0):
@@ -244,8 +265,8 @@ class LinerFilm:
             balance=bal, h_m_m=hm, film_m=h_r, film_rate_m_s=hdot_m + extra[rows],
             squeeze_velocity_m_s=hdot_m, uniform=uniform, dt_s=dt, edges=inputs.edges,
             motion=motion, face_axial_velocity_m_s=u_face, station_sliding_speed_m_s=u_j,
-            sliding_speed_m_s=u_bar, hydrodynamic_n_m=wh, asperity_n_m=wa,
-            asperity_pressure_pa=pa, contact_area_fraction=ac,
+            sliding_speed_m_s=u_bar, line_sliding_speed_m_s=u_lines, hydrodynamic_n_m=wh,
+            asperity_n_m=wa, asperity_pressure_pa=pa, contact_area_fraction=ac,
             station_h_min_m=np.broadcast_to(hmin_r, (n,)), h_min_m=float(h_r.min()),
             radial_residual_n_m=_residual(inputs.radial_load_n_m - wh - wa, uniform))
         if self.with_friction:
@@ -274,7 +295,7 @@ class LinerFilm:
         p = bal.reynolds.pressure_pa
         rho, _, eta, _ = self.fluid.properties(p)
         fr = line_friction(p, film.film_m, bal.reynolds.cavitated, dx_m=self.dx,
-                           sliding_speed_m_s=film.sliding_speed_m_s, density_kg_m3=rho,
+                           sliding_speed_m_s=film.line_sliding_speed_m_s, density_kg_m3=rho,
                            viscosity_pa_s=eta, asperity_pressure_pa=film.asperity_pressure_pa,
                            contact_area_fraction=film.contact_area_fraction,
                            eyring_stress_pa=self.tau0,
@@ -294,7 +315,7 @@ class LinerFilm:
         self.sensitivity_solves += 2
         p = film.balance.reynolds.pressure_pa
         h, hdot = film.film_m, film.film_rate_m_s
-        kw = self.reynolds_kw(film.sliding_speed_m_s, film.edges, film.uniform)
+        kw = self.reynolds_kw(film.line_sliding_speed_m_s, film.edges, film.uniform)
         tol = self.options.reynolds_tol
         s0 = solve_reynolds(h, hdot, p_init=p, dhdot_dh_s_inv=0.0, tol=tol, **kw)
         s1 = solve_reynolds(h, hdot, p_init=p, dhdot_dh_s_inv=1.0, tol=tol, **kw)

@@ -62,6 +62,7 @@ from tribology._reynolds_setup import (
     CoarseGrid,
     cavitation_pressure,
     check_dy,
+    sliding_speed,
     start_field,
     validate_grid,
 )
@@ -118,7 +119,7 @@ class ReynoldsSolution:
 
 
 def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float,
-                   sliding_speed_m_s: float, p_lower_pa: float, p_upper_pa: float,
+                   sliding_speed_m_s: float | np.ndarray, p_lower_pa: float, p_upper_pa: float,
                    fluid: Fluid, cavitation_pressure_pa: float | None = None,
                    cavitation: str = "swift-stieber", dy_m: float | None = None,
                    periodic_y: bool = True, p_init: np.ndarray | None = None,
@@ -135,8 +136,11 @@ def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float
         Squeeze velocity ``dh/dt`` at the nodes (m/s), broadcast to ``h_m``.
     dx_m : float
         Axial node spacing (m).
-    sliding_speed_m_s : float
-        ``U``, liner velocity relative to the ring, + toward the combustion chamber (m/s).
+    sliding_speed_m_s : float or ndarray, shape (n_y,)
+        ``U``, liner velocity relative to the ring, + toward the combustion chamber (m/s):
+        one for the film or one per circumferential line (station), entering that line's
+        Couette term ``6 U_j d(rho h)/dx``. A scalar and an array of equal values give
+        bit-identical results.
     p_lower_pa, p_upper_pa : float
         Edge pressures in the solver datum (Pa): crankcase side, combustion side.
     fluid : Fluid
@@ -165,7 +169,6 @@ def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float
         Newton iteration limit (ConvergenceError beyond).
     linear_solver : str
         2-D only: ``"lines"`` (line relaxation), ``"direct"`` (SuperLU) or ``"auto"``.
-
     Returns
     -------
     ReynoldsSolution
@@ -177,7 +180,8 @@ def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float
     p_lo, p_up = float(p_lower_pa), float(p_upper_pa)
     p_cav = cavitation_pressure(p_lo, p_up, cavitation_pressure_pa)
     # the arguments of the nested (coarse) and restarted (cold) solves
-    kw = dict(dx_m=dx_m, sliding_speed_m_s=float(sliding_speed_m_s), p_lower_pa=p_lo,
+    kw = dict(dx_m=dx_m, sliding_speed_m_s=sliding_speed(sliding_speed_m_s, h.shape[0]),
+              p_lower_pa=p_lo,
               p_upper_pa=p_up, fluid=fluid, cavitation_pressure_pa=p_cav,
               cavitation=cavitation, dy_m=dy_m, periodic_y=periodic_y, max_iter=max_iter,
               linear_solver=linear_solver)
@@ -354,13 +358,14 @@ def cavitation_interval(x_m: np.ndarray, pressure_pa: np.ndarray, cavitated: np.
 
 
 def complementarity_residual(p_pa: np.ndarray, h_m: np.ndarray, dhdt_m_s, *, dx_m: float,
-                             sliding_speed_m_s: float, fluid: Fluid,
+                             sliding_speed_m_s: float | np.ndarray, fluid: Fluid,
                              cavitation_pressure_pa: float, dy_m: float | None = None,
                              periodic_y: bool = True) -> float:
     """Relative complementarity residual of a given pressure field (any solver)."""
     h, hd, _ = validate_grid(h_m, dhdt_m_s, dx_m)
     p = np.atleast_2d(np.asarray(p_pa, dtype=float))
-    sysm = _System(h, hd, dx_m, dy_m, float(sliding_speed_m_s), fluid, periodic_y)
+    u = sliding_speed(sliding_speed_m_s, h.shape[0])
+    sysm = _System(h, hd, dx_m, dy_m, u, fluid, periodic_y)
     f, c, _ = sysm.eval(p, want_jac=False)
     pc = float(cavitation_pressure_pa)
     gap = p[:, 1:-1] - pc

@@ -14,13 +14,19 @@ import numpy as np
 
 from analytic._infra.quadrature import trapz_rows
 from analytic.errors import InputError
-from tribology._reynolds_setup import cavitation_pressure, check_dy, start_field, validate_grid
+from tribology._reynolds_setup import (
+    cavitation_pressure,
+    check_dy,
+    sliding_speed,
+    start_field,
+    validate_grid,
+)
 from tribology.fluids import Fluid
 from tribology.reynolds import ReynoldsSolution, complementarity_residual
 
 
 def solve_reynolds_sor(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float,
-                       sliding_speed_m_s: float, p_lower_pa: float, p_upper_pa: float,
+                       sliding_speed_m_s: float | np.ndarray, p_lower_pa: float, p_upper_pa: float,
                        fluid: Fluid, cavitation_pressure_pa: float | None = None,
                        dy_m: float | None = None, periodic_y: bool = True,
                        omega: float | None = None, tol: float = 1e-5,
@@ -50,7 +56,7 @@ def solve_reynolds_sor(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: f
         omega = 2.0 / (1.0 + math.sin(math.pi / (nx - 1)))
     if not 0.0 < omega < 2.0:
         raise InputError("omega", omega, "> 0 and < 2 (eq. 36)")
-    u = float(sliding_speed_m_s)
+    u = sliding_speed(sliding_speed_m_s, ny)
     p = start_field(p_init, (ny, nx), p_lo, p_up)
     np.maximum(p, p_cav, out=p)
     dy2 = dy_m * dy_m if ny > 1 else None
@@ -101,7 +107,8 @@ class _Coefficients:
         k = rho * h**3 / eta
         kf = 0.5 * (k[:, 1:] + k[:, :-1])
         kw, ke = kf[:, :-1], kf[:, 1:]
-        src = 3.0 * u / dx_m * (rho[:, 2:] * h[:, 2:] - rho[:, :-2] * h[:, :-2]) \
+        ux = 3.0 * u / dx_m if np.ndim(u) == 0 else 3.0 * u[:, None] / dx_m
+        src = ux * (rho[:, 2:] * h[:, 2:] - rho[:, :-2] * h[:, :-2]) \
             + 12.0 * rho[:, 1:-1] * hd[:, 1:-1]
         diag = (kw + ke) / dx2
         ks = kn = None
