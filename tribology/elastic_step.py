@@ -124,7 +124,8 @@ class ElasticStepper:
             dy_m=engine.bore_radius_m * basis.alpha_rad / n if n > 1 else None,
             pattern=pressure_pattern(self.phi_rad, basis.alpha_rad, elastic.pressure_pattern),
             bore_offset_m=self.bore_offset_m, twist=full and elastic.twist_profile,
-            axial_sliding=full and elastic.axial_sliding, with_friction=full)
+            axial_sliding=full and elastic.axial_sliding, with_friction=full,
+            per_station_sliding_speed=elastic.per_station_sliding_speed)
         self.two_way = full and elastic.twist_coupling == "two-way"
         if self.two_way:
             _check_two_way(basis, ring, groove)

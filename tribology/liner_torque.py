@@ -45,11 +45,13 @@ def _perturbed_moment(film_model: Any, film: Any, motion: Any) -> np.ndarray:
     h = prof[rows] + film.h_m_m
     hdot = film.squeeze_velocity_m_s + extra[rows]
     u_face = motion.axial_velocity_m_s - 0.5 * film_model.d * motion.beta_rate_rad_s
-    u_bar = float(np.mean(film.station_sliding_speed_m_s + film.face_axial_velocity_m_s
-                          - u_face)) if film_model.axial_sliding else film.sliding_speed_m_s
+    # the lines' sliding speeds (one or per station) change with the face's axial velocity
+    shift = (float(np.mean(film.face_axial_velocity_m_s - u_face))
+             if film_model.axial_sliding else 0.0)
+    u_lines = film.line_sliding_speed_m_s + shift
     sol = solve_reynolds(h, hdot, p_init=film.balance.reynolds.pressure_pa,
                          tol=film_model.options.reynolds_tol,
-                         **film_model.reynolds_kw(u_bar, film.edges, film.uniform))
+                         **film_model.reynolds_kw(u_lines, film.edges, film.uniform))
     pa = (film.asperity_pressure_pa if film_model.lumped
           else film_model.asperity(np.maximum(h, -10.0 * film_model.roughness.sigma_m))[0])
     m = face_pressure_moment_n(sol.pressure_pa + pa, film_model.x)
