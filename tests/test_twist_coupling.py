@@ -191,14 +191,18 @@ def test_matrix2_projects_the_station_jacobians(twist_block):
 
 
 # ----------------------------------------------------------------------- the cycle step
-def _stepper(twist_coupling):
+def _stepper(twist_coupling, method="analytic"):
+    from fem.basis import compute_basis
+    from fem.solid import solve_fe_solid
     from tribology.cycle import CycleOptions
     from tribology.elastic import ElasticOptions
     from tribology.elastic_step import ElasticStepper
     from tribology.params import OPERATING_POINTS, Engine, GasModel, Liner, Lubricant
     from tribology.profile import FaceProfile
 
-    basis = solve_modes(RING, "both", 20, twist_inertia=True)
+    basis = (solve_fe_solid(RING, n_per_plane=20, twist_inertia=True)
+             if method == "fe-solid"
+             else compute_basis(RING, method, n_modes=20, twist_inertia=True))
     el = ElasticOptions(n_stations=24, n_modes_in_plane=6, n_modes_out_of_plane=20,
                         twist_coupling=twist_coupling)
     return ElasticStepper(RING, Engine(), GasModel(), Lubricant(), Roughness(), Liner(),
@@ -215,14 +219,20 @@ def _run(stepper, th0, n, step):
     return st
 
 
-def test_two_way_ring_settles_into_torque_equilibrium():
+@pytest.fixture(scope="module")
+def settled():
+    """The two-way ring released at 60 deg, after 12 steps of 2 deg (analytic basis)."""
+    stepper = _stepper("two-way")
+    return stepper, _run(stepper, 60.0, 12, 2.0)
+
+
+def test_two_way_ring_settles_into_torque_equilibrium(settled):
     """Released at rest at mid-clearance at 60 deg (expansion, 1000 rpm / 40 degC / part
     throttle), the twisting ring settles on its lower land's film: after 24 deg every
     elastic mode is in static equilibrium with the torques and forces at its state,
     the rigid modes are unloaded, and the torques are the ones the paper's Phi_F = 0
     leaves out (friction, face pressure and lands each ~0.06 N m/m)."""
-    stepper = _stepper("two-way")
-    st = _run(stepper, 60.0, 12, 2.0)
+    stepper, st = settled
     blk = stepper.oop_block
     el = blk.omega > 0
     q = st.groove.modal
@@ -245,3 +255,29 @@ def test_one_way_ring_does_not_twist_in_a_round_bore():
     st = _run(stepper, 60.0, 3, 2.0)
     assert np.max(np.abs(st.x_oop @ stepper.oop_block.beta)) == 0.0
     assert st.groove.twist is None
+
+
+def _twist_state(stepper, st):
+    tw = st.groove.twist
+    return np.array([np.max(np.abs(st.x_oop @ stepper.oop_block.beta)),
+                     np.mean(tw.friction_n), np.mean(tw.face_n), np.mean(tw.lands_n)])
+
+
+def test_two_way_twist_is_basis_independent_fe_beam(settled):
+    """The same window on the fe-beam basis: max twist and the three torques agree with
+    the analytic basis (measured 4e-7; the two bases' frequencies differ by ~1e-6)."""
+    ref = _twist_state(*settled)
+    stepper = _stepper("two-way", "fe-beam")
+    got = _twist_state(stepper, _run(stepper, 60.0, 12, 2.0))
+    np.testing.assert_allclose(got, ref, rtol=1e-5)
+
+
+@pytest.mark.slow
+def test_two_way_twist_is_basis_independent_fe_solid(settled):
+    """The same window on the 3-D solid's basis (measured: max twist 4.1e-4, torques
+    <= 1e-3 relative to the analytic basis; the solid's twist carries the 3-D section's
+    warping, the beam's does not)."""
+    ref = _twist_state(*settled)
+    stepper = _stepper("two-way", "fe-solid")
+    got = _twist_state(stepper, _run(stepper, 60.0, 12, 2.0))
+    np.testing.assert_allclose(got, ref, rtol=2e-3)
