@@ -320,16 +320,21 @@ def load_case(path: str | Path | None = None) -> Case:
     """Load a case file (TOML); ``None`` loads the built-in V12 case of the paper."""
     if path is None:
         return builtin_case()
+    data, p = read_toml(path, "case_path", "case file")
+    return parse_case(data, source=str(p.resolve()))
+
+
+def read_toml(path: str | Path, field: str, what: str) -> tuple[dict[str, Any], Path]:
+    """The TOML document at ``path`` and the path; InputError on ``field`` otherwise."""
     p = Path(path)
     if not p.is_file():
-        raise InputError("case_path", str(path), "an existing TOML case file")
+        raise InputError(field, str(path), f"an existing TOML {what}")
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
+        return tomllib.loads(p.read_text(encoding="utf-8")), p
     except tomllib.TOMLDecodeError as err:
-        raise InputError("case_path", str(path), "valid TOML", str(err)) from None
+        raise InputError(field, str(path), "valid TOML", str(err)) from None
     except UnicodeDecodeError:
-        raise InputError("case_path", str(path), "a UTF-8 text file") from None
-    return parse_case(data, source=str(p.resolve()))
+        raise InputError(field, str(path), "a UTF-8 text file") from None
 
 
 def builtin_case_text() -> str:

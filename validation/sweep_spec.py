@@ -28,7 +28,6 @@ import dataclasses
 import hashlib
 import itertools
 import json
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -332,13 +331,7 @@ def _check_bases(variants: list[Any], runs: list[tuple[str, str | None]],
 
 def load_sweep_spec(path: str | Path) -> SweepSpec:
     """Read and resolve a sweep spec file (TOML)."""
-    p = Path(path)
-    if not p.is_file():
-        raise InputError("spec_path", str(path), "an existing TOML sweep spec file")
-    try:
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as err:
-        raise InputError("spec_path", str(path), "valid TOML", str(err)) from None
-    except UnicodeDecodeError:
-        raise InputError("spec_path", str(path), "a UTF-8 text file") from None
+    from validation.case import read_toml
+
+    doc, p = read_toml(path, "spec_path", "sweep spec file")
     return parse_sweep_spec(doc, source=str(p.resolve()))

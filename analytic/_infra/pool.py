@@ -33,27 +33,9 @@ def run_tasks(fn: Callable[..., Any], tasks: Sequence[tuple[Any, ...]], *,
     in beside it. ``fn`` must be a module-level function; its arguments and result are
     pickled.
     """
-    n = default_workers() if workers is None else int(workers)
-    n = min(n, len(tasks))
-    if n <= 1:
-        return [fn(*t) for t in tasks]
-    import concurrent.futures
-    import multiprocessing
-
-    # fork: workers start with the modules already imported (spawn re-imports, ~2 s)
-    ctx = multiprocessing.get_context("fork" if os.name == "posix" else "spawn")
-    order = sorted(range(len(tasks)), key=lambda i: -cost[i]) if cost else range(len(tasks))
-    pool = concurrent.futures.ProcessPoolExecutor(max_workers=n, mp_context=ctx,
-                                                  initializer=_ignore_sigint)
-    try:
-        futures = {i: pool.submit(fn, *tasks[i]) for i in order}
-        out = [futures[i].result() for i in range(len(tasks))]
-    except BaseException:
-        for proc in list(getattr(pool, "_processes", {}).values()):
-            proc.terminate()     # do not wait for the running solves
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown()
+    out: list[Any] = [None] * len(tasks)
+    for i, result in iter_tasks(fn, tasks, workers=workers, cost=cost):
+        out[i] = result
     return out
 
 
