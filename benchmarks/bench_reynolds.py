@@ -1,15 +1,19 @@
-"""Timings of the Reynolds solver against the paper's SOR baseline (prints, never asserts).
+"""Timings of the Reynolds solver against the paper's SOR, both compiled (prints only).
 
-Run: ``python benchmarks/bench_reynolds.py``. Targets (issue 4): one 2-D Reynolds solve
-with cavitation at 200 x 64 nodes <= 20 ms; a 200-node line solve well under 1 ms when
-warm-started (the cycle budget). The baseline is Gauss-Seidel with over-relaxation and the
-eq. (37) stopping rule (``solve_reynolds_sor``) on the same grid and discretisation; the
-speed-up and how far each stops from the discrete solution are printed.
+Run: ``python benchmarks/bench_reynolds.py [--quick]``. In one run, for a 200-node line,
+a 1000-node line and a 200 x 64 film (cavitating, 120 degC oil, U = 10 m/s): the numpy
+semi-smooth Newton, the same Newton compiled (numba, :mod:`tribology._kernels`) and the
+paper's projected SOR with the eq. (37) stop compiled with numba
+(``solve_reynolds_sor(backend="compiled")``), cold (ramp start) and warm (previous field),
+with the ratios against the compiled SOR. Targets (issue 12): 200 nodes <= 0.1 ms and
+>= 5x the compiled SOR; 1000 nodes >= 30x; 200 x 64 <= 3 ms and >= 10x. Compilation
+happens (or numba's cache loads) before the timings.
 """
 
 from __future__ import annotations
 
 import math
+import sys
 import time
 
 import numpy as np
@@ -18,7 +22,6 @@ from tribology.params import P_ATM_PA, Lubricant
 from tribology.profile import FaceProfile
 from tribology.reynolds import (
     LubricantFluid,
-    complementarity_residual,
     solve_reynolds,
     solve_reynolds_sor,
 )
@@ -50,62 +53,48 @@ def problem(n_x: int = 200, n_y: int = 64, amplitude_m: float = 0.5e-6):
     return h if n_y > 1 else h[0], kw
 
 
-def main() -> None:
-    print("Reynolds solver (Swift-Stieber complementarity), 120 degC oil, U = 10 m/s")
-    rows = []
-    # --- one line, 200 nodes ----------------------------------------------------------
-    h1, kw1 = problem(200, 1)
-    t_cold, s1 = best_of(lambda: solve_reynolds(h1, -1e-4, **kw1), 20)
-    t_warm, sw = best_of(lambda: solve_reynolds(h1 * 1.01, -1e-4, p_init=s1.pressure_pa,
-                                                **kw1), 50)
-    t_sor1, so1 = best_of(lambda: solve_reynolds_sor(h1, -1e-4, **kw1), 3)
-    t_sor1w, so1w = best_of(lambda: solve_reynolds_sor(h1 * 1.01, -1e-4, p_init=s1.pressure_pa,
-                                                       **kw1), 3)
-    t_sor1t, so1t = best_of(lambda: solve_reynolds_sor(h1, -1e-4, tol=1e-13, **kw1), 1)
-    rows += [("1-D 200 nodes: Newton, cold (nested start)", t_cold, s1),
-             ("1-D 200 nodes: Newton, warm start", t_warm, sw),
-             ("1-D 200 nodes: SOR baseline, eq. (37) 1e-5", t_sor1, so1),
-             ("1-D 200 nodes: SOR baseline, warm, eq. (37)", t_sor1w, so1w),
-             ("1-D 200 nodes: SOR to Newton's accuracy", t_sor1t, so1t)]
-    # --- 2-D 200 x 64 --------------------------------------------------------------------
-    h2, kw2 = problem(200, 64)
-    t2, s2 = best_of(lambda: solve_reynolds(h2, -1e-4, **kw2), 5)
-    t2w, s2w = best_of(lambda: solve_reynolds(h2 * 1.01, -1e-4, p_init=s2.pressure_pa,
-                                              **kw2), 5)
-    t2d, s2d = best_of(lambda: solve_reynolds(h2, -1e-4, linear_solver="direct", **kw2), 2)
-    t_sor2, so2 = best_of(lambda: solve_reynolds_sor(h2, -1e-4, **kw2), 1)
-    t_sor2t, so2t = best_of(lambda: solve_reynolds_sor(h2, -1e-4, tol=1e-13, **kw2), 1)
-    rows += [("2-D 200 x 64: Newton + line relaxation, cold", t2, s2),
-             ("2-D 200 x 64: Newton + line relaxation, warm", t2w, s2w),
-             ("2-D 200 x 64: Newton + SuperLU, cold", t2d, s2d),
-             ("2-D 200 x 64: SOR baseline, eq. (37) 1e-5", t_sor2, so2),
-             ("2-D 200 x 64: SOR to Newton's accuracy", t_sor2t, so2t)]
-    print(f"{'case':48s} {'time':>10s} {'iter':>6s} {'residual':>9s} {'cav nodes':>9s}")
-    for name, t, sol in rows:
-        print(f"{name:48s} {t * 1e3:8.2f} ms {sol.iterations:6d} {sol.residual:9.1e} "
-              f"{int(sol.cavitated.sum()):9d}")
-    def dist(a, b):
-        return np.max(np.abs(a.pressure_pa - b.pressure_pa)) / b.pressure_pa.max()
-    print(f"speed-up over SOR (eq. 37), cold: 1-D {t_sor1 / t_cold:5.0f} x, "
-          f"2-D {t_sor2 / t2:5.0f} x; warm 1-D {t_sor1w / t_warm:5.0f} x")
-    print(f"speed-up over SOR at equal accuracy, cold: 1-D {t_sor1t / t_cold:5.0f} x, "
-          f"2-D {t_sor2t / t2:5.0f} x")
-    print(f"eq. (37) stopped SOR {dist(so1, s1):.1e} (1-D cold), {dist(so1w, sw):.1e} "
-          f"(1-D warm, {so1w.iterations} sweeps), {dist(so2, s2):.1e} (2-D) of p_max away "
-          f"from the discrete solution; Newton residual {s2.residual:.0e}")
-    res = complementarity_residual(so2.pressure_pa, h2, -1e-4, dx_m=kw2["dx_m"],
-                                   sliding_speed_m_s=10.0, fluid=kw2["fluid"],
-                                   cavitation_pressure_pa=0.0, dy_m=kw2["dy_m"])
-    print(f"2-D mean load per length: Newton {s2.load_per_length_n_m.mean():.3f} N/m, "
-          f"SOR {so2.load_per_length_n_m.mean():.3f} N/m (SOR residual {res:.1e})")
-    # --- scaling with the node count (cold, one line) ----------------------------------
-    print("line solve cost vs nodes (cold Newton / SOR baseline):")
-    for n in (100, 200, 400, 800):
-        h, kw = problem(n, 1)
-        tn, _ = best_of(lambda h=h, kw=kw: solve_reynolds(h, -1e-4, **kw), 5)
-        ts, ss = best_of(lambda h=h, kw=kw: solve_reynolds_sor(h, -1e-4, **kw), 1)
-        print(f"  n_x = {n:4d}: Newton {tn * 1e3:7.2f} ms, SOR {ts * 1e3:8.1f} ms "
-              f"({ss.iterations} sweeps), ratio {ts / tn:6.0f}")
+def _cases(quick: bool):
+    sizes = [("200-node line", 200, 1), ("1000-node line", 1000, 1), ("200 x 64 film", 200, 64)]
+    return sizes[:1] if quick else sizes
+
+
+def _row(name, n_x, n_y, repeat):
+    """Times (s) and solutions of the three solvers on one problem, cold and warm."""
+    h, kw = problem(n_x, n_y)
+    ref = solve_reynolds(h, -1e-4, backend="numpy", **kw)
+    out = {}
+    for label, fn in (
+            ("numpy Newton", lambda p0: solve_reynolds(h, -1e-4, p_init=p0, backend="numpy",
+                                                       **kw)),
+            ("compiled Newton", lambda p0: solve_reynolds(h, -1e-4, p_init=p0,
+                                                          backend="compiled", **kw)),
+            ("compiled SOR", lambda p0: solve_reynolds_sor(h, -1e-4, p_init=p0,
+                                                           backend="compiled", **kw))):
+        fn(None)                                         # compile / load the cache
+        reps = max(1, repeat // (20 if label == "numpy Newton" and n_y > 1 else 1))
+        t_cold, s_cold = best_of(lambda fn=fn: fn(None), reps)
+        warm = ref.pressure_pa * 0.99                    # a neighbouring step's field
+        t_warm, s_warm = best_of(lambda fn=fn, warm=warm: fn(warm), reps)
+        out[label] = (t_cold, s_cold, t_warm, s_warm)
+    return ref, out
+
+
+def main(argv: list[str] | None = None) -> None:
+    quick = "--quick" in (sys.argv[1:] if argv is None else argv)
+    print("Reynolds solves (Swift-Stieber complementarity), 120 degC oil, U = 10 m/s; "
+          "best of repeated calls")
+    print(f"{'problem':16s} {'solver':16s} {'cold':>10s} {'warm':>10s} {'iter':>6s} "
+          f"{'residual':>9s} {'|dp|/p_max':>10s} {'SOR/this cold':>13s} {'warm':>6s}")
+    for name, n_x, n_y in _cases(quick):
+        ref, out = _row(name, n_x, n_y, 3 if quick else 30)
+        sor_cold, sor_warm = out["compiled SOR"][0], out["compiled SOR"][2]
+        for label, (tc, sc, tw, _sw) in out.items():
+            dist = np.max(np.abs(sc.pressure_pa - ref.pressure_pa)) / ref.pressure_pa.max()
+            print(f"{name:16s} {label:16s} {tc * 1e3:7.3f} ms {tw * 1e3:7.3f} ms "
+                  f"{sc.iterations:6d} {sc.residual:9.1e} {dist:10.1e} "
+                  f"{sor_cold / tc:12.1f}x {sor_warm / tw:5.1f}x")
+    print("SOR stops by eq. (37) at 1e-5 (the paper's rule); its residual column is the true "
+          "complementarity residual at that stop, Newton's is its tolerance 1e-10.")
 
 
 if __name__ == "__main__":

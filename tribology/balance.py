@@ -18,6 +18,7 @@ import numpy as np
 
 from analytic._infra.quadrature import mean_trapz_rows, trapz_rows
 from analytic.errors import ConvergenceError, InputError
+from tribology import _kernels
 from tribology._reynolds_fd import (
     Newton,
     System,
@@ -90,8 +91,8 @@ def solve_balance(profile_m: np.ndarray, *, target_load_n_m: float, h_m_guess_m:
                   cavitation_pressure_pa: float | None = None, dy_m: float | None = None,
                   periodic_y: bool = True, p_init: np.ndarray | None = None,
                   load_tol: float = 1e-9, tol: float = 1e-10, max_iter: int = 30,
-                  linear_solver: str = "auto",
-                  load_scale_n_m: float | None = None) -> BalanceSolution:
+                  linear_solver: str = "auto", load_scale_n_m: float | None = None,
+                  backend: str | None = None) -> BalanceSolution:
     """Find ``h_m`` (and ``p``) so that ``W_h + W_a = W_target`` (radial equilibrium).
 
     The film is ``h = h_m + profile`` (``profile = s(x) - w(y)``, w outward). With
@@ -123,6 +124,10 @@ def solve_balance(profile_m: np.ndarray, *, target_load_n_m: float, h_m_guess_m:
         Relative load residual to reach (``<= 1e-6`` required by the cycle).
     load_scale_n_m : float, optional
         Scale of the relative load residual; default ``|target_load_n_m|``.
+    backend : str, optional
+        ``"compiled"``, ``"numpy"`` or ``"auto"`` (default ``$RINGDYN_KERNELS`` or auto):
+        the residual, Jacobian and line solves of the coupled Newton by the numba kernels
+        (:mod:`tribology._kernels`), same iteration and solution to ``tol``.
 
     Other parameters are those of :func:`~tribology.reynolds.solve_reynolds`.
 
@@ -139,7 +144,8 @@ def solve_balance(profile_m: np.ndarray, *, target_load_n_m: float, h_m_guess_m:
                            sliding_speed_m_s=sliding_speed(sliding_speed_m_s, n_y),
                            p_lower_pa=p_lower_pa, p_upper_pa=p_upper_pa, fluid=fluid,
                            cavitation_pressure_pa=cavitation_pressure_pa, dy_m=dy_m,
-                           periodic_y=periodic_y, linear_solver=linear_solver))
+                           periodic_y=periodic_y, linear_solver=linear_solver,
+                           backend=_kernels.backend(backend)))
     hm = float(h_m_guess_m)
     if not hm + film.m_min > 0:
         hm = 1e-6 - film.m_min
@@ -264,10 +270,14 @@ class _CoupledNewton:
         ny, nx = p.shape
         self.dhd = np.full((ny, nx - 2), film.inv_dt_s_inv)
         self.rhs = np.empty((ny, nx - 2, 2))
+        self.fast = _Compiled.of(film, p.shape)
 
     def _residual(self, h: np.ndarray, hm: float):
         """``(L(p), Jacobian, gap, active set, relative residual)`` at film ``h``."""
         film, kw, p, p_int = self.film, self.film.reynolds_kw, self.p, self.p_int
+        if self.fast is not None:
+            return self.fast.evaluate(p, h, film.squeeze_m_s(hm), self.dhd, self.p_cav,
+                                      self.p_edges)
         sysm = System(h, film.squeeze_m_s(hm), film.dx_m, kw["dy_m"],
                       kw["sliding_speed_m_s"], kw["fluid"], kw["periodic_y"])
         f, c, jac = sysm.eval(p, want_jac=True, dhdot_dh=self.dhd)
@@ -304,8 +314,11 @@ class _CoupledNewton:
         film, rhs, ny = self.film, self.rhs, self.p.shape[0]
         rhs[..., 0] = np.where(cur.active, -cur.gap, -cur.f)
         rhs[..., 1] = np.where(cur.active, 0.0, cur.jac["fh"])
-        newton = Newton(cur.jac, cur.active, film.reynolds_kw["linear_solver"])
-        y = newton.solve(rhs, rtol=linear_rtol(cur.merit))
+        y = None if self.fast is None else self.fast.solve(cur.jac, cur.active, rhs,
+                                                          linear_rtol(cur.merit))
+        if y is None:
+            newton = Newton(cur.jac, cur.active, film.reynolds_kw["linear_solver"])
+            y = newton.solve(rhs, rtol=linear_rtol(cur.merit))
         wy1 = film.dx_m * float(y[..., 0].sum()) / ny
         wy2 = film.dx_m * float(y[..., 1].sum()) / ny
         denom = cur.dasperity_load_dh_n_m2 - wy2      # d(W_h + W_a)/dh_m < 0
@@ -339,6 +352,70 @@ class _CoupledNewton:
         return BalanceSolution(rs, cur.h_m_m, cur.hydrodynamic_load_n_m,
                                cur.asperity_load_n_m, film.target_load_n_m,
                                cur.load_residual, it, "newton", cur.asperity_pressure_pa)
+
+
+class _Compiled:
+    """The coupled Newton's residual, Jacobian and line solves by the numba kernels."""
+
+    def __init__(self, film: _Film, fl: np.ndarray, shape: tuple[int, int]) -> None:
+        kw = film.reynolds_kw
+        ny, nx = shape
+        u = kw["sliding_speed_m_s"]
+        self.ux = 3.0 * (np.full(ny, u) if np.ndim(u) == 0 else np.asarray(u, float)) \
+            / film.dx_m
+        self.dx2 = film.dx_m * film.dx_m
+        self.dy2 = float(kw["dy_m"]) ** 2 if (ny > 1 and kw["dy_m"]) else 0.0
+        self.periodic, self.fl = bool(kw["periodic_y"]), fl
+        self.nodal = np.empty((7, ny, nx))
+        self.k = {name: _kernels.kernel(name) for name in
+                  ("evaluate", "active_merit", "pressure_scale", "factor", "linear_solve")}
+
+    @classmethod
+    def of(cls, film: _Film, shape: tuple[int, int]) -> _Compiled | None:
+        """The compiled evaluator of ``film``, None where the numpy path must be used."""
+        kw = film.reynolds_kw
+        if kw["backend"] == "numpy" or kw["linear_solver"] == "direct":
+            return None
+        fl = _kernels.fluid_params(kw["fluid"])
+        if fl is None or not _kernels.available():
+            return None
+        return cls(film, fl, shape)
+
+    def evaluate(self, p, h, hd, dhd, p_cav, edges):
+        """As the numpy branch of :meth:`_CoupledNewton._residual` (same formulas)."""
+        ny, nx = p.shape
+        inner = np.zeros((8, ny, nx - 2))
+        hd = np.ascontiguousarray(np.broadcast_to(hd, h.shape))
+        if not self.k["evaluate"](p, np.ascontiguousarray(h), hd, self.dx2, self.dy2,
+                                  self.ux, self.periodic, self.fl, self.nodal, inner, True,
+                                  True, dhd):
+            raise ConvergenceError("pressure below the Roelands limit of eq. (34)",
+                                   {"min_pressure_pa": float(np.min(p))})
+        active = np.empty((ny, nx - 2), dtype=bool)
+        merit = self.k["active_merit"](p, inner, p_cav, True, active)
+        resid = merit / self.k["pressure_scale"](p, edges[0], edges[1], p_cav)
+        jac = {"lo": inner[2], "d": inner[3], "up": inner[4], "fh": inner[7],
+               "inner": inner}
+        if self.dy2 > 0.0:
+            jac.update(s=inner[5], n=inner[6])
+        return inner[0], jac, p[:, 1:-1] - p_cav, active, resid
+
+    def solve(self, jac, active, rhs, rtol):
+        """Both right-hand sides of the bordered step, or None (LAPACK / SuperLU then)."""
+        inner = jac["inner"]
+        ny, n = active.shape
+        cp, inv_w = np.empty((ny, n)), np.empty((ny, n))
+        if not self.k["factor"](inner, active, cp, inv_w):
+            return None
+        y = np.empty_like(rhs)
+        for col in range(rhs.shape[2]):
+            out = np.empty((ny, n))
+            if self.k["linear_solve"](inner, active, cp, inv_w,
+                                      np.ascontiguousarray(rhs[..., col]), out,
+                                      self.dy2 > 0.0, rtol) < 0:
+                return None
+            y[..., col] = out
+        return y
 
 
 def _merit_within(limit: float, trial: _BalanceTrial) -> bool:

@@ -56,6 +56,7 @@ import numpy as np
 
 from analytic._infra.quadrature import trapz_rows
 from analytic.errors import ConvergenceError, InputError
+from tribology import _kernels
 from tribology._reynolds_fd import Newton, active_set, damped, linear_rtol, pressure_scale_pa
 from tribology._reynolds_fd import System as _System  # re-exported (tests import it)
 from tribology._reynolds_setup import (
@@ -124,7 +125,8 @@ def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float
                    cavitation: str = "swift-stieber", dy_m: float | None = None,
                    periodic_y: bool = True, p_init: np.ndarray | None = None,
                    dhdot_dh_s_inv: float | np.ndarray | None = None, tol: float = 1e-10,
-                   max_iter: int = 60, linear_solver: str = "auto") -> ReynoldsSolution:
+                   max_iter: int = 60, linear_solver: str = "auto",
+                   backend: str | None = None) -> ReynoldsSolution:
     """Solve eq. (31) with Swift-Stieber cavitation by semi-smooth Newton.
 
     Parameters
@@ -169,6 +171,11 @@ def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float
         Newton iteration limit (ConvergenceError beyond).
     linear_solver : str
         2-D only: ``"lines"`` (line relaxation), ``"direct"`` (SuperLU) or ``"auto"``.
+    backend : str, optional
+        ``"compiled"`` (numba kernels, :mod:`tribology._kernels`), ``"numpy"`` or
+        ``"auto"`` (compiled where possible); default ``$RINGDYN_KERNELS`` or auto. Same
+        discretisation and complementarity solution to ``tol`` (docs/kernels.md).
+
     Returns
     -------
     ReynoldsSolution
@@ -185,10 +192,14 @@ def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float
               p_upper_pa=p_up, fluid=fluid, cavitation_pressure_pa=p_cav,
               cavitation=cavitation, dy_m=dy_m, periodic_y=periodic_y, max_iter=max_iter,
               linear_solver=linear_solver)
-    sysm = _System(h, hd, dx_m, dy_m, kw["sliding_speed_m_s"], fluid, periodic_y)
-    p = _starting_pressure(h, hd, p_init, tol, kw)
     dh = None if dhdot_dh_s_inv is None else np.broadcast_to(
         np.asarray(dhdot_dh_s_inv, float), h.shape)[:, 1:-1]
+    kw["backend"] = _kernels.backend(backend)
+    fast = _compiled(h, hd, p_init, dh, tol, kw)
+    if fast is not None:
+        return fast
+    sysm = _System(h, hd, dx_m, dy_m, kw["sliding_speed_m_s"], fluid, periodic_y)
+    p = _starting_pressure(h, hd, p_init, tol, kw)
     it, resid, last, lin_iters = _newton_iterations(
         sysm, p, p_lo, p_up, p_cav, cavitation == "swift-stieber", dh, tol=tol,
         max_iter=max_iter, linear_solver=linear_solver)
@@ -201,6 +212,49 @@ def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float
         raise ConvergenceError("Reynolds semi-smooth Newton did not converge",
                                {"iteration": it, "residual": resid})
     return _solution(p, last, it, resid, lin_iters, dh, kw)
+
+
+def _compiled(h: np.ndarray, hd: np.ndarray, p_init: np.ndarray | None,
+              dh: np.ndarray | None, tol: float, kw: dict) -> ReynoldsSolution | None:
+    """The solve by the compiled kernels, or None where the numpy path must do it.
+
+    None: backend ``"numpy"``, SuperLU requested, a fluid without compiled rheology, or
+    a kernel that reports it cannot finish (singular pivot, slow line relaxation, failed
+    line search or non-convergence: the numpy path then decides, raising its errors).
+    """
+    fl = None if kw["backend"] == "numpy" else _kernels.fluid_params(kw["fluid"])
+    if fl is None or kw["linear_solver"] == "direct" or not _kernels.available():
+        return None
+    ny, nx = h.shape
+    p_lo, p_up, p_cav = kw["p_lower_pa"], kw["p_upper_pa"], kw["cavitation_pressure_pa"]
+    project = kw["cavitation"] == "swift-stieber"
+    u = kw["sliding_speed_m_s"]
+    args = dict(dx_m=kw["dx_m"], dy_m=kw["dy_m"], periodic_y=kw["periodic_y"],
+                u=np.full(ny, u) if np.ndim(u) == 0 else np.ascontiguousarray(u),
+                fl=fl, p_lower_pa=p_lo, p_upper_pa=p_up, p_cav=p_cav, project=project,
+                dh=dh, tol=tol, max_iter=kw["max_iter"])
+    h = np.ascontiguousarray(h)
+    hd = np.ascontiguousarray(np.broadcast_to(hd, h.shape))
+    cold = p_init is None
+    p = np.empty((ny, nx)) if cold else start_field(p_init, (ny, nx), p_lo, p_up)
+    if project and not cold:
+        np.maximum(p, p_cav, out=p)
+    res = _kernels.solve_lines(h, hd, p, cold=cold, **args)
+    if res[0] == 1 and not cold and project:
+        # the warm start far from the new cavitation set: restart cold (nested)
+        p = np.empty((ny, nx))
+        res = _kernels.solve_lines(h, hd, p, cold=True, **args)
+    status, it, resid, active, lin_iters, dload, _levels = res
+    if status != 0:
+        return None
+    cav = _cavitated_nodes(p, active, kw["cavitation"], p_cav)
+    return ReynoldsSolution(pressure_pa=p, cavitated=cav,
+                            load_per_length_n_m=trapz_rows(p, kw["dx_m"]), dload_dh_m=dload,
+                            iterations=it, residual=resid, converged=True,
+                            method="semi-smooth-newton", cavitation_pressure_pa=p_cav,
+                            info={"dx_m": kw["dx_m"], "dy_m": kw["dy_m"],
+                                  "linear_iterations": lin_iters,
+                                  "cavitation": kw["cavitation"], "backend": "compiled"})
 
 
 def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> None:
@@ -303,7 +357,8 @@ def _solution(p: np.ndarray, last: _Iterate, it: int, resid: float, lin_iters: i
                             dload_dh_m=dload, iterations=it, residual=resid, converged=True,
                             method="semi-smooth-newton", cavitation_pressure_pa=p_cav,
                             info={"dx_m": dx_m, "dy_m": kw["dy_m"],
-                                  "linear_iterations": lin_iters, "cavitation": cavitation})
+                                  "linear_iterations": lin_iters, "cavitation": cavitation,
+                                  "backend": "numpy"})
 
 
 def _load_sensitivity(last: _Iterate, linear_solver: str,

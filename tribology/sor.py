@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from analytic._infra.quadrature import trapz_rows
-from analytic.errors import InputError
+from analytic.errors import ConvergenceError, InputError
 from tribology._reynolds_setup import (
     cavitation_pressure,
     check_dy,
@@ -30,8 +30,8 @@ def solve_reynolds_sor(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: f
                        fluid: Fluid, cavitation_pressure_pa: float | None = None,
                        dy_m: float | None = None, periodic_y: bool = True,
                        omega: float | None = None, tol: float = 1e-5,
-                       max_sweeps: int = 200000,
-                       p_init: np.ndarray | None = None) -> ReynoldsSolution:
+                       max_sweeps: int = 200000, p_init: np.ndarray | None = None,
+                       backend: str = "numpy") -> ReynoldsSolution:
     """BASELINE (paper's method, benchmarks only): projected Gauss-Seidel with SOR.
 
     Eqs. (36)-(37): each sweep updates every node by Gauss-Seidel, over-relaxes with
@@ -45,6 +45,11 @@ def solve_reynolds_sor(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: f
 
     Parameters are those of :func:`~tribology.reynolds.solve_reynolds`; ``omega`` defaults
     to the optimal value of the 1-D model problem, ``2 / (1 + sin(pi / (n_x - 1)))``.
+    ``backend="compiled"``: the same sweeps compiled with numba
+    (:mod:`tribology._kernels`), the fair baseline of the compiled Newton solver in
+    ``benchmarks/bench_reynolds.py``; it gives the numpy sweeps' iterates to rounding
+    (red-black updates of one colour read only the other colour; with a periodic odd
+    ``n_y`` the wrap joins two rows of one colour and the two orders differ).
     """
     h, hd, _ = validate_grid(h_m, dhdt_m_s, dx_m)
     ny, nx = h.shape
@@ -60,6 +65,11 @@ def solve_reynolds_sor(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: f
     p = start_field(p_init, (ny, nx), p_lo, p_up)
     np.maximum(p, p_cav, out=p)
     dy2 = dy_m * dy_m if ny > 1 else None
+    if backend == "compiled":
+        return _compiled_sor(p, h, hd, dx_m, dy_m, u, fluid, periodic_y, p_cav, omega, tol,
+                             max_sweeps)
+    if backend != "numpy":
+        raise InputError("backend", backend, "one of: numpy, compiled")
     ii, jj = np.meshgrid(np.arange(1, nx - 1), np.arange(ny))
     colours = [((ii + jj) % 2) == 0, ((ii + jj) % 2) == 1]
     sweeps = 0
@@ -84,6 +94,37 @@ def solve_reynolds_sor(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: f
                             cavitation_pressure_pa=p_cav,
                             info={"dx_m": dx_m, "dy_m": dy_m, "eq37_criterion": crit,
                                   "omega": omega})
+
+
+def _compiled_sor(p, h, hd, dx_m, dy_m, u, fluid, periodic_y, p_cav, omega, tol,
+                  max_sweeps) -> ReynoldsSolution:
+    """The SOR sweeps by the numba kernel (same rule and stop as the numpy sweeps)."""
+    from tribology import _kernels
+
+    _kernels.backend("compiled")
+    fl = _kernels.fluid_params(fluid)
+    if fl is None:
+        raise InputError("fluid", type(fluid).__name__,
+                         "ConstantFluid or LubricantFluid for the compiled SOR")
+    ny = h.shape[0]
+    uu = np.full(ny, u) if np.ndim(u) == 0 else np.ascontiguousarray(u, dtype=float)
+    dy2 = float(dy_m) ** 2 if ny > 1 else 0.0
+    status, sweeps, crit, resid = _kernels.kernel("sor")(
+        p, np.ascontiguousarray(h), np.ascontiguousarray(np.broadcast_to(hd, h.shape)),
+        float(dx_m), dy2, uu, fl, bool(periodic_y), float(p_cav), float(omega), float(tol),
+        int(max_sweeps))
+    if status != 0:
+        raise ConvergenceError("pressure below the Roelands limit of eq. (34)",
+                               {"sweeps": int(sweeps)})
+    cav = np.zeros(p.shape, dtype=bool)
+    cav[:, 1:-1] = p[:, 1:-1] <= p_cav
+    return ReynoldsSolution(pressure_pa=p, cavitated=cav,
+                            load_per_length_n_m=trapz_rows(p, dx_m), dload_dh_m=None,
+                            iterations=int(sweeps), residual=float(resid),
+                            converged=crit <= tol, method="sor-baseline",
+                            cavitation_pressure_pa=p_cav,
+                            info={"dx_m": dx_m, "dy_m": dy_m, "eq37_criterion": float(crit),
+                                  "omega": omega, "backend": "compiled"})
 
 
 @dataclass(frozen=True)
