@@ -74,17 +74,19 @@ BACKENDS = ("auto", "compiled", "numpy")
 
 
 def backend(requested: str | None = None) -> str:
-    """The Reynolds backend to use: ``requested``, else ``$RINGDYN_KERNELS``, else auto.
+    """The Reynolds backend to use: ``requested``, else ``$RINGDYN_KERNELS``, else numpy.
 
     ``"compiled"``: the numba kernels (an InputError if numba is missing); ``"numpy"``:
     the interpreted path (bit-identical to the releases before the kernels); ``"auto"``:
     compiled where numba is installed and the fluid is one of :mod:`tribology.fluids`.
+    The default stays numpy for now: compiling the kernels takes 40-90 s in a fresh
+    install on a 2-core machine, and the cycles are not faster yet (docs/kernels.md).
     """
     import os
 
     from analytic.errors import InputError
 
-    value = requested if requested is not None else os.environ.get("RINGDYN_KERNELS", "auto")
+    value = requested if requested is not None else os.environ.get("RINGDYN_KERNELS", "numpy")
     if value not in BACKENDS:
         field = "backend" if requested is not None else "RINGDYN_KERNELS"
         raise InputError(field, value, "one of: " + ", ".join(BACKENDS))

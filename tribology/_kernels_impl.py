@@ -340,12 +340,10 @@ def _restrict(rows, n_c):
 
 
 @_jit
-def _ramp(p, p_lo, p_up, p_cav, project):
+def _edges(p, p_lo, p_up, p_cav, project):
+    """Edge pressures imposed and, for Swift-Stieber, ``p >= p_cav`` (as ``start_field``)."""
     ny, nx = p.shape
-    x = np.linspace(0.0, 1.0, nx)
     for j in range(ny):
-        for i in range(nx):
-            p[j, i] = p_lo + (p_up - p_lo) * x[i]
         p[j, 0] = p_lo
         p[j, nx - 1] = p_up
         if project:
@@ -354,17 +352,19 @@ def _ramp(p, p_lo, p_up, p_cav, project):
 
 
 @_jit
-def _prolong(coarse, p, p_lo, p_up, p_cav, project):
+def _ramp(p, p_lo, p_up, p_cav, project):
     ny, nx = p.shape
-    fine = _restrict(coarse, nx)            # interpolation onto the finer grid
+    x = np.linspace(0.0, 1.0, nx)
     for j in range(ny):
         for i in range(nx):
-            p[j, i] = fine[j, i]
-        p[j, 0] = p_lo
-        p[j, nx - 1] = p_up
-        if project:
-            for i in range(nx):
-                p[j, i] = max(p[j, i], p_cav)
+            p[j, i] = p_lo + (p_up - p_lo) * x[i]
+    _edges(p, p_lo, p_up, p_cav, project)
+
+
+@_jit
+def _prolong(coarse, p, p_lo, p_up, p_cav, project):
+    p[:, :] = _restrict(coarse, p.shape[1])        # interpolation onto the finer grid
+    _edges(p, p_lo, p_up, p_cav, project)
 
 
 @_jit

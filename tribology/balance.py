@@ -125,7 +125,7 @@ def solve_balance(profile_m: np.ndarray, *, target_load_n_m: float, h_m_guess_m:
     load_scale_n_m : float, optional
         Scale of the relative load residual; default ``|target_load_n_m|``.
     backend : str, optional
-        ``"compiled"``, ``"numpy"`` or ``"auto"`` (default ``$RINGDYN_KERNELS`` or auto):
+        ``"compiled"``, ``"numpy"`` or ``"auto"`` (default ``$RINGDYN_KERNELS`` or numpy):
         the residual, Jacobian and line solves of the coupled Newton by the numba kernels
         (:mod:`tribology._kernels`), same iteration and solution to ``tol``.
 

@@ -173,7 +173,7 @@ def solve_reynolds(h_m: np.ndarray, dhdt_m_s: np.ndarray | float, *, dx_m: float
         2-D only: ``"lines"`` (line relaxation), ``"direct"`` (SuperLU) or ``"auto"``.
     backend : str, optional
         ``"compiled"`` (numba kernels, :mod:`tribology._kernels`), ``"numpy"`` or
-        ``"auto"`` (compiled where possible); default ``$RINGDYN_KERNELS`` or auto. Same
+        ``"auto"`` (compiled where possible); default ``$RINGDYN_KERNELS`` or numpy. Same
         discretisation and complementarity solution to ``tol`` (docs/kernels.md).
 
     Returns
