@@ -16,7 +16,8 @@ solves with the numpy path, which does). Both agree with the numpy path to solve
 tolerance (tests/test_kernels.py).
 
 numba is imported when the first kernel is needed, never on the CLI's import path;
-``cache=True`` keeps the machine code between processes (compiled once per machine).
+``cache=True`` keeps the machine code in ``tribology/__pycache__`` (compiled once per
+install, 45-55 s here; later processes load it in about 1 s).
 """
 
 from __future__ import annotations
@@ -79,8 +80,8 @@ def backend(requested: str | None = None) -> str:
     ``"compiled"``: the numba kernels (an InputError if numba is missing); ``"numpy"``:
     the interpreted path (bit-identical to the releases before the kernels); ``"auto"``:
     compiled where numba is installed and the fluid is one of :mod:`tribology.fluids`.
-    The default stays numpy for now: compiling the kernels takes 40-90 s in a fresh
-    install on a 2-core machine, and the cycles are not faster yet (docs/kernels.md).
+    The default stays numpy for now: compiling the kernels takes 45-55 s in a fresh
+    install on a 2-core machine, and the cycles gain only 1.1-1.6x (docs/kernels.md).
     """
     import os
 
@@ -93,6 +94,13 @@ def backend(requested: str | None = None) -> str:
     if value == "compiled" and not available():
         raise InputError("backend", value, "numba installed (pip install numba)")
     return value
+
+
+def writable(a: np.ndarray) -> np.ndarray:
+    """``a`` as a writable C-contiguous float array (a copy if needed): the kernels are
+    compiled for one array type, and a read-only view (``np.broadcast_to``) is another."""
+    a = np.ascontiguousarray(a, dtype=float)
+    return a if a.flags.writeable else a.copy()
 
 
 def solve_lines(h: np.ndarray, hd: np.ndarray, p: np.ndarray, *, dx_m: float,
@@ -110,9 +118,9 @@ def solve_lines(h: np.ndarray, hd: np.ndarray, p: np.ndarray, *, dx_m: float,
     """
     dy2 = 0.0 if dy_m is None or h.shape[0] == 1 else float(dy_m) ** 2
     want = dh is not None
-    dhd = np.ascontiguousarray(dh, dtype=float) if want else np.zeros((1, 1))
+    dhd = writable(dh) if want else np.zeros((1, 1))
     status, it, resid, active, lin, dload, levels = kernel("solve")(
-        h, hd, p, float(dx_m), dy2, u, fl, bool(periodic_y), float(p_lower_pa),
+        writable(h), writable(hd), p, float(dx_m), dy2, u, fl, bool(periodic_y), float(p_lower_pa),
         float(p_upper_pa), float(p_cav), bool(project), want, dhd, float(tol), int(max_iter),
         bool(cold), COARSEST)
     return (int(status), int(it), float(resid), active, int(lin),

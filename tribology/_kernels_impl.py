@@ -330,12 +330,16 @@ def newton(p, h, hd, dx, dy2, u, fl, periodic, p_lo, p_up, p_cav, project, want_
 
 @_jit
 def _restrict(rows, n_c):
+    """Rows interpolated linearly onto ``n_c`` equally spaced nodes of the same line (as
+    ``np.interp`` between normalised grids; a hand loop compiles much faster)."""
     ny, nf = rows.shape
-    xf = np.linspace(0.0, 1.0, nf)
-    xc = np.linspace(0.0, 1.0, n_c)
     out = np.empty((ny, n_c))
-    for j in range(ny):
-        out[j] = np.interp(xc, xf, rows[j])
+    for k in range(n_c):
+        s = k * (nf - 1) / (n_c - 1)
+        i = min(int(s), nf - 2)
+        t = s - i
+        for j in range(ny):
+            out[j, k] = rows[j, i] + t * (rows[j, i + 1] - rows[j, i])
     return out
 
 
@@ -354,10 +358,9 @@ def _edges(p, p_lo, p_up, p_cav, project):
 @_jit
 def _ramp(p, p_lo, p_up, p_cav, project):
     ny, nx = p.shape
-    x = np.linspace(0.0, 1.0, nx)
     for j in range(ny):
         for i in range(nx):
-            p[j, i] = p_lo + (p_up - p_lo) * x[i]
+            p[j, i] = p_lo + (p_up - p_lo) * (i / (nx - 1))
     _edges(p, p_lo, p_up, p_cav, project)
 
 

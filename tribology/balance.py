@@ -385,8 +385,8 @@ class _Compiled:
         """As the numpy branch of :meth:`_CoupledNewton._residual` (same formulas)."""
         ny, nx = p.shape
         inner = np.zeros((8, ny, nx - 2))
-        hd = np.ascontiguousarray(np.broadcast_to(hd, h.shape))
-        if not self.k["evaluate"](p, np.ascontiguousarray(h), hd, self.dx2, self.dy2,
+        hd = _kernels.writable(np.broadcast_to(hd, h.shape))
+        if not self.k["evaluate"](p, _kernels.writable(h), hd, self.dx2, self.dy2,
                                   self.ux, self.periodic, self.fl, self.nodal, inner, True,
                                   True, dhd):
             raise ConvergenceError("pressure below the Roelands limit of eq. (34)",
@@ -411,7 +411,7 @@ class _Compiled:
         for col in range(rhs.shape[2]):
             out = np.empty((ny, n))
             if self.k["linear_solve"](inner, active, cp, inv_w,
-                                      np.ascontiguousarray(rhs[..., col]), out,
+                                      _kernels.writable(rhs[..., col]), out,
                                       self.dy2 > 0.0, rtol) < 0:
                 return None
             y[..., col] = out

@@ -230,11 +230,10 @@ def _compiled(h: np.ndarray, hd: np.ndarray, p_init: np.ndarray | None,
     project = kw["cavitation"] == "swift-stieber"
     u = kw["sliding_speed_m_s"]
     args = dict(dx_m=kw["dx_m"], dy_m=kw["dy_m"], periodic_y=kw["periodic_y"],
-                u=np.full(ny, u) if np.ndim(u) == 0 else np.ascontiguousarray(u),
+                u=np.full(ny, u) if np.ndim(u) == 0 else _kernels.writable(u),
                 fl=fl, p_lower_pa=p_lo, p_upper_pa=p_up, p_cav=p_cav, project=project,
                 dh=dh, tol=tol, max_iter=kw["max_iter"])
-    h = np.ascontiguousarray(h)
-    hd = np.ascontiguousarray(np.broadcast_to(hd, h.shape))
+    hd = np.broadcast_to(hd, h.shape)
     cold = p_init is None
     p = np.empty((ny, nx)) if cold else start_field(p_init, (ny, nx), p_lo, p_up)
     if project and not cold:

@@ -107,10 +107,10 @@ def _compiled_sor(p, h, hd, dx_m, dy_m, u, fluid, periodic_y, p_cav, omega, tol,
         raise InputError("fluid", type(fluid).__name__,
                          "ConstantFluid or LubricantFluid for the compiled SOR")
     ny = h.shape[0]
-    uu = np.full(ny, u) if np.ndim(u) == 0 else np.ascontiguousarray(u, dtype=float)
+    uu = np.full(ny, u) if np.ndim(u) == 0 else _kernels.writable(u)
     dy2 = float(dy_m) ** 2 if ny > 1 else 0.0
     status, sweeps, crit, resid = _kernels.kernel("sor")(
-        p, np.ascontiguousarray(h), np.ascontiguousarray(np.broadcast_to(hd, h.shape)),
+        p, _kernels.writable(h), _kernels.writable(np.broadcast_to(hd, h.shape)),
         float(dx_m), dy2, uu, fl, bool(periodic_y), float(p_cav), float(omega), float(tol),
         int(max_sweeps))
     if status != 0:
