@@ -140,3 +140,41 @@ def test_bad_options():
         _friction(x, h, sol, rho, eta, 1.0, surface="piston")
     with pytest.raises(InputError, match="cavity"):
         _friction(x, h, sol, rho, eta, 1.0, cavity="half")
+
+
+def test_regularised_coulomb_boundary_friction():
+    """tanh(U/U_r) instead of sign(U): the sharp law to rounding for |U| >= 20 U_r, odd,
+    zero and of slope F/U_r at U = 0 (where the elastic ring's own velocity sets U)."""
+    from tribology.friction import line_friction
+
+    x, h, _, rho, eta = _case(200, u=-3.0)
+    pa = np.full(h.shape, 2e6)
+    ac = np.full(h.shape, 0.01)
+    kw = dict(dx_m=x[1] - x[0], density_kg_m3=rho, viscosity_pa_s=eta,
+              asperity_pressure_pa=pa, contact_area_fraction=ac, eyring_stress_pa=2e6,
+              boundary_shear_coefficient=0.3)
+    p0, cav = np.zeros(h.shape), np.zeros(h.shape, bool)
+    full = (2e6 * 0.01 + 0.3 * 2e6) * B
+
+    def fb(u, ur):
+        return line_friction(p0, h, cav, sliding_speed_m_s=u, boundary_velocity_m_s=ur,
+                             **kw)["boundary"][0]
+
+    ur = 1e-3
+    for u in (0.02, 0.5, -3.0):
+        assert fb(u, ur) == pytest.approx(fb(u, 0.0), rel=1e-16, abs=0.0)
+    assert fb(0.0, ur) == 0.0
+    assert fb(1e-3, ur) == pytest.approx(np.tanh(1.0) * full, rel=1e-12)
+    assert fb(-1e-3, ur) == -fb(1e-3, ur)
+    slope = (fb(1e-9, ur) - fb(-1e-9, ur)) / 2e-9
+    assert slope == pytest.approx(full / ur, rel=1e-6)
+    # per-line speeds take the same law line by line
+    many = line_friction(np.zeros((3, h.size)), np.tile(h, (3, 1)),
+                         np.zeros((3, h.size), bool),
+                         sliding_speed_m_s=np.array([-1e-3, 0.0, 2e-3]),
+                         boundary_velocity_m_s=ur,
+                         **{**kw, "density_kg_m3": np.tile(rho, (3, 1)),
+                            "viscosity_pa_s": np.tile(eta, (3, 1)),
+                            "asperity_pressure_pa": np.tile(pa, (3, 1)),
+                            "contact_area_fraction": np.tile(ac, (3, 1))})["boundary"]
+    np.testing.assert_allclose(many, full * np.tanh(np.array([-1.0, 0.0, 2.0])), rtol=1e-12)

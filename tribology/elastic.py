@@ -167,6 +167,13 @@ class ElasticOptions:
                   "mean of U for every station (one U per Reynolds solve, as before)",
         source="ringdyn option (docs/elastic_model.md s.7); False reproduces the "
                "station-mean results bit for bit")
+    boundary_friction_velocity_m_s: float = param(
+        1e-3, unit="m/s", ge=0.0, le=1.0,
+        doc="velocity scale U_r of the regularised Coulomb boundary friction "
+            "tanh(U/U_r) at a sliding reversal (0: sign(U)); the elastic ring's own axial "
+            "velocity sets U there and the sharp sign makes the fixed point cycle",
+        source="ringdyn (docs/elastic_model.md s.7): 1 mm/s, 1e-4 of the mean piston "
+               "speed; changes results only while |U| < ~20 U_r")
     pressure_pattern: tuple[float, ...] = param(
         (), unit="-",
         doc="relative cosine harmonics a_k (k = 1, 2, ...) of the ring elastic pressure "

@@ -125,7 +125,8 @@ class ElasticStepper:
             pattern=pressure_pattern(self.phi_rad, basis.alpha_rad, elastic.pressure_pattern),
             bore_offset_m=self.bore_offset_m, twist=full and elastic.twist_profile,
             axial_sliding=full and elastic.axial_sliding, with_friction=full,
-            per_station_sliding_speed=elastic.per_station_sliding_speed)
+            per_station_sliding_speed=elastic.per_station_sliding_speed,
+            boundary_velocity_m_s=elastic.boundary_friction_velocity_m_s)
         self.two_way = full and elastic.twist_coupling == "two-way"
         if self.two_way:
             _check_two_way(basis, ring, groove)

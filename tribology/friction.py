@@ -145,9 +145,16 @@ def line_friction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.nda
                   viscosity_pa_s: np.ndarray, asperity_pressure_pa: np.ndarray | None = None,
                   contact_area_fraction: np.ndarray | None = None,
                   eyring_stress_pa: float = 0.0, boundary_shear_coefficient: float = 0.0,
-                  surface: str = "liner", cavity: str = "film-fraction"
-                  ) -> dict[str, np.ndarray]:
+                  surface: str = "liner", cavity: str = "film-fraction",
+                  boundary_velocity_m_s: float = 0.0) -> dict[str, np.ndarray]:
     """Viscous + boundary friction per unit length of every line (station), eqs. 41-45.
+
+    ``boundary_velocity_m_s`` ``U_r >= 0`` regularises the Coulomb law of the boundary
+    friction at a sliding reversal: ``tanh(U / U_r)`` instead of ``sign(U)`` (0: the sharp
+    sign). It differs from the sign by less than ``2 exp(-2 |U| / U_r)``, so away from
+    ``|U| ~ 20 U_r`` results are unchanged to rounding; at ``U -> 0``, where the elastic
+    ring's own axial velocity sets ``U``, it lets the fixed point converge instead of
+    cycling between the two signs.
 
     Parameters are those of :func:`friction`; ``sliding_speed_m_s`` may also be an
     ``(n_y,)`` array, one speed per line (e.g. per station of an elastic ring: each
@@ -191,7 +198,10 @@ def line_friction(pressure_pa: np.ndarray, film_m: np.ndarray, cavitated: np.nda
         pa = (np.zeros(p.shape) if asperity_pressure_pa is None
               else np.atleast_2d(np.asarray(asperity_pressure_pa, float)))
         # sign(U) of each line, 0 where U = 0 (no boundary friction without sliding)
-        sign = math.copysign(1.0, u) if np.ndim(u) == 0 else np.sign(u[:, 0])
+        if boundary_velocity_m_s > 0.0:
+            sign = np.tanh((u if np.ndim(u) == 0 else u[:, 0]) / boundary_velocity_m_s)
+        else:
+            sign = math.copysign(1.0, u) if np.ndim(u) == 0 else np.sign(u[:, 0])
         fb = sign * trapz_rows(eyring_stress_pa * ac + boundary_shear_coefficient * pa, dx_m)
     width = dx_m * (p.shape[1] - 1)
     return {"viscous": fv, "liner_viscous": liner, "ring_viscous": ring, "boundary": fb,

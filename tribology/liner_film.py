@@ -128,6 +128,8 @@ class LinerFilm:
         every evaluation computes the station friction (the full model needs it).
     per_station_sliding_speed : bool
         Each station's film and friction with its own ``U_j``; False: the station mean.
+    boundary_velocity_m_s : float
+        ``U_r`` of the regularised Coulomb boundary friction (0: ``sign(U)``).
     """
 
     def __init__(self, ring: Any, lubricant: Any, roughness: Any, liner: Any,
@@ -135,7 +137,8 @@ class LinerFilm:
                  n_x: int, options: Any, phi_rad: np.ndarray, dy_m: float | None,
                  pattern: np.ndarray, bore_offset_m: np.ndarray | None, twist: bool,
                  axial_sliding: bool, with_friction: bool,
-                 per_station_sliding_speed: bool = False) -> None:
+                 per_station_sliding_speed: bool = False,
+                 boundary_velocity_m_s: float = 0.0) -> None:
         b = ring.axial_width_m
         self.b, self.n_x, self.options, self.roughness = b, n_x, options, roughness
         self.x = np.linspace(-0.5 * b, 0.5 * b, n_x)
@@ -155,6 +158,7 @@ class LinerFilm:
         self.twist, self.axial_sliding = twist, axial_sliding
         self.with_friction = with_friction
         self.per_station = per_station_sliding_speed
+        self.boundary_velocity = boundary_velocity_m_s     # regularised Coulomb (U_r)
         self.evaluations = 0
         self.sensitivity_solves = 0
 
@@ -301,7 +305,8 @@ class LinerFilm:
                            eyring_stress_pa=self.tau0,
                            boundary_shear_coefficient=self.varsigma,
                            surface=self.options.friction_surface,
-                           cavity=self.options.cavity_shear)
+                           cavity=self.options.cavity_shear,
+                           boundary_velocity_m_s=self.boundary_velocity)
         n = self.n_stations
         return StationFriction(*(np.broadcast_to(fr[k], (n,)) for k in
                                  ("viscous", "boundary", "total", "contact_area_fraction")))
