@@ -32,10 +32,15 @@ def test_round_bore_per_station_speeds_give_the_results_before_them(monkeypatch)
     numbers of a3722f6 to the last bit (numpy solvers; the oval ring below, marked slow,
     checks the option off where the speeds do differ)."""
     monkeypatch.setenv("RINGDYN_KERNELS", "numpy")
-    res = _run(solve_modes(RING, "both", 10))
+    basis = solve_modes(RING, "both", 10)
+    # a3722f6 had the sharp Coulomb sign(U) of the boundary friction (U_r = 0)
+    res = _run(basis, boundary_friction_velocity_m_s=0.0)
     assert float(np.max(res.arrays["sliding_speed_spread_m_s"])) < 1e-12
     assert res.summary()["power_loss_mean_w"] == BEFORE["power_loss_mean_w"]
     assert float(np.min(res.arrays["h_min_m"])) == BEFORE["h_min_m"]
+    # the default regularised law (U_r = 1 mm/s) acts only at the reversals: 4.4e-6
+    regular = _run(basis).summary()["power_loss_mean_w"]
+    assert 0.0 < abs(regular / BEFORE["power_loss_mean_w"] - 1.0) < 1e-5
 
 
 #: Regression values of a3722f6 (numpy solvers) for the oval ring below: mean power and
@@ -53,7 +58,8 @@ def test_oval_ring_per_station_speeds_change_the_film_a_little(monkeypatch):
     basis = solve_modes(RING, "both", 10)
     kw = dict(model="full", step_deg=2.0, n_x=21)
     runs = {flag: run_elastic_cycle(*ARGS, basis=basis, **kw, elastic=ElasticOptions(
-        n_stations=8, pressure_pattern=(0.0, 0.05), per_station_sliding_speed=flag))
+        n_stations=8, pressure_pattern=(0.0, 0.05), per_station_sliding_speed=flag,
+        boundary_friction_velocity_m_s=0.0))
         for flag in (False, True)}
     off, on = runs[False], runs[True]
     assert off.summary()["power_loss_mean_w"] == OVAL_BEFORE["power_loss_mean_w"]
