@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from analytic.errors import ConvergenceError
+from analytic.errors import ConvergenceError, InputError
 from analytic.modal_basis import ModalBasis
 from tribology.bore import bore_distortion, station_bore_angles
 from tribology.elastic_record import record_row
@@ -369,8 +369,6 @@ def _check_two_way(basis: ModalBasis, ring: Any, groove: Groove) -> None:
     A basis without twist inertia cannot carry a torque's direct twist (it converges to
     the twist minus ``K_bb^-1 Phi``, docs/twist_kernels.md s.2).
     """
-    from analytic.errors import InputError
-
     if not basis.rotary_inertia_kg_m > 0.0:
         raise InputError("basis", basis.provenance.get("method", "basis"),
                          "a basis with twist inertia for twist_coupling = 'two-way' "

@@ -28,7 +28,12 @@ from analytic.errors import ConvergenceError, InputError
 from analytic.modal_basis import ModalBasis
 from tribology.groove import Groove, land_reaction
 from tribology.modal_dynamics import coupled_step
-from tribology.section_loads import land_centre_m, land_edge_gaps, land_moments_n
+from tribology.section_loads import (
+    land_centre_m,
+    land_edge_gaps,
+    land_edge_map,
+    land_moments_n,
+)
 from tribology.stations import (
     ModalBlock,
     StationQuadrature,
@@ -234,9 +239,8 @@ class GrooveModes:
         up = twisted_land_reaction(g, up_in, up_out, -r_in, -r_out,
                                    ambient_pressure_pa=p_cyl, **kw)
         rc = land_centre_m(self.d, big_l)
-        rho_in = -0.5 * self.d
         t_map = np.array([[1.0, 0.0], [-rc, -1.0]])
-        g_map = np.array([[1.0, -rho_in], [1.0, -(rho_in + big_l)]])
+        g_map = land_edge_map(self.d, big_l)
         k_st = t_map @ (lo.stiffness + up.stiffness) @ g_map
         c_st = t_map @ (lo.damping + up.damping) @ g_map
         n = h_c.size
@@ -272,10 +276,8 @@ class GrooveModes:
         if ax.twist is None:
             return ((ax.lower_gap_m, du_j), (ax.upper_gap_m, -du_j)), du_j
         tw = ax.twist
-        db_j = dxi @ self.blk.beta
-        rho_in = -0.5 * self.d
-        d_in = du_j - db_j * rho_in
-        d_out = du_j - db_j * (rho_in + self.groove.land_width_m)
+        d_in, d_out, _, _ = land_edge_gaps(du_j, dxi @ self.blk.beta, self.d,
+                                           self.groove.land_width_m, 0.0)
         return ((tw.lower_inner_gap_m, d_in), (tw.lower_outer_gap_m, d_out),
                 (tw.upper_inner_gap_m, -d_in), (tw.upper_outer_gap_m, -d_out)), \
             np.maximum(np.abs(d_in), np.abs(d_out))

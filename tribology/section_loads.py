@@ -68,6 +68,20 @@ def land_centre_m(radial_thickness_m: float, land_width_m: float) -> float:
     return -0.5 * float(radial_thickness_m) + 0.5 * float(land_width_m)
 
 
+def land_edges_m(radial_thickness_m: float, land_width_m: float) -> tuple[float, float]:
+    """``(rho_in, rho_out)``: the radial positions of a land's inner and outer edge from
+    the centroid (m); the land covers the flank from the ring's back outward."""
+    rho_in = -0.5 * float(radial_thickness_m)
+    return rho_in, rho_in + float(land_width_m)
+
+
+def land_edge_map(radial_thickness_m: float, land_width_m: float) -> np.ndarray:
+    """``G = d(lower inner gap, lower outer gap)/d(u, beta)`` (2 x 2); the upper land's
+    is ``-G``."""
+    rho_in, rho_out = land_edges_m(radial_thickness_m, land_width_m)
+    return np.array([[1.0, -rho_in], [1.0, -rho_out]])
+
+
 def land_edge_gaps(lower_gap_m: np.ndarray, beta_rad: np.ndarray, radial_thickness_m: float,
                    land_width_m: float, axial_clearance_m: float
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -78,8 +92,7 @@ def land_edge_gaps(lower_gap_m: np.ndarray, beta_rad: np.ndarray, radial_thickne
     passing ``du/dt`` and ``dbeta/dt`` with ``axial_clearance_m = 0`` and the upper
     rates' sign (the upper gap closes as the lower opens).
     """
-    rho_in = -0.5 * float(radial_thickness_m)
-    rho_out = rho_in + float(land_width_m)
+    rho_in, rho_out = land_edges_m(radial_thickness_m, land_width_m)
     h = np.asarray(lower_gap_m, dtype=float)
     b = np.asarray(beta_rad, dtype=float)
     lo_in, lo_out = h - b * rho_in, h - b * rho_out

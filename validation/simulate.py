@@ -187,7 +187,7 @@ def _basis(case: Any, model: str, method: str, plane: str, n_modes: int) -> Any:
     solid has it built in: its basis is then normalised with ``rho I_p beta^2`` too)."""
     from fem.basis import compute_basis
 
-    twist = _two_way(case, model)
+    twist = needs_twist_inertia(case, model)
     if twist and method == "fe-solid":
         from fem.solid import solve_fe_solid
 
@@ -196,8 +196,9 @@ def _basis(case: Any, model: str, method: str, plane: str, n_modes: int) -> Any:
                          twist_inertia=twist)
 
 
-def _two_way(case: Any, model: str) -> bool:
-    """The full model with the two-way twist needs a basis with twist inertia."""
+def needs_twist_inertia(case: Any, model: str) -> bool:
+    """The full model with the two-way twist needs a basis with twist inertia (a basis
+    without it misses a torque's direct twist)."""
     return model == "full" and case.elastic.twist_coupling == "two-way"
 
 
@@ -229,7 +230,7 @@ def check_simulate_request(case: Any, *, model: str = "rigid", basis: str | None
         raise InputError("basis", basis, "one of: " + ", ".join(BASIS_METHODS))
     check_basis_request(case.ring, basis, plane="in-plane" if model == "in-plane" else "both",
                         n_modes=n_modes,
-                        twist_inertia=_two_way(case, model) and basis != "fe-solid")
+                        twist_inertia=needs_twist_inertia(case, model) and basis != "fe-solid")
     return op, basis
 
 

@@ -137,13 +137,12 @@ def _where(err: BaseException) -> dict[str, Any]:
 
 def _simulate(case: Any, cache_dir: Path) -> tuple[dict[str, Any], Any]:
     """The cycle of one sweep case, as ``ringdyn simulate`` runs it: (document, result)."""
-    from validation.simulate import run_model
+    from validation.simulate import needs_twist_inertia, run_model
 
     c = case
-    # the two-way twist needs a twist-inertia basis: computed per case by run_model (the
-    # cache holds the bases of the one-way models)
-    two_way = c.model == "full" and c.case.elastic.twist_coupling == "two-way"
-    basis = None if c.basis is None or two_way else cached_basis(
+    # a twist-inertia basis is computed per case by run_model (the cache holds the bases
+    # without twist inertia)
+    basis = None if c.basis is None or needs_twist_inertia(c.case, c.model) else cached_basis(
         cache_dir, c.case.ring, c.basis, c.model, c.n_modes)
     t0 = time.perf_counter()
     result = run_model(c.case, c.point, model=c.model, basis=c.basis or "analytic",
